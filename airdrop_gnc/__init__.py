@@ -1,0 +1,1 @@
+"""Navigation, guidance and control for the airdrop system; no rclpy outside nodes/."""

@@ -1,0 +1,1 @@
+"""Parafoil-payload physics and emulated hardware; no rclpy outside nodes/."""

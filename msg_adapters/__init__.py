@@ -1,0 +1,1 @@
+"""Conversions between numpy state and ROS messages: the only place that knows both."""
