@@ -1,0 +1,1 @@
+"""Trim, linearisation and flight modes of the 9-DoF model."""

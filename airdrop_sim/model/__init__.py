@@ -1,0 +1,1 @@
+"""The 9-DoF canopy + payload model: state layout, parameters, kernel, integration."""
