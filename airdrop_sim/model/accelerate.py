@@ -16,7 +16,7 @@ import warnings
 from airdrop_sim.model import kernel
 
 _FUNCTIONS = ('cross', 'skew', 'mm3', 'mv3', 'mtv3', 'solve_in_place', 'quat_to_dcm', 'quat_rate', 'relative_rotation_vector',
-              'canopy_air_loads', 'rhs_into', 'normalise_quaternions', 'rk4_step',
+              'canopy_air_loads', 'canopy_constants', 'rhs_core', 'rhs_into', 'normalise_quaternions', 'rk4_step',
               'rk4_steps')
 
 
@@ -35,7 +35,7 @@ def _compile():
         clone = types.FunctionType(src.__code__, scope, name, src.__defaults__)
         clone.__qualname__ = src.__qualname__
         clone.__module__ = src.__module__
-        jitted = numba.njit(cache=True)(clone)
+        jitted = numba.njit(cache=True, error_model='numpy')(clone)
         scope[name] = jitted
         compiled[name] = jitted
     return _Namespace(compiled)

@@ -213,8 +213,42 @@ def canopy_air_loads(v_air_frd, rates_frd, brake_left, brake_right, rho, p):
     return force, moment, speed, alpha, beta, qbar
 
 
+CST_SIZE = 20   # canopy mass [0], mass centre [1:4], inertia [4:13], I_F diag [13:16], I_M diag [16:19]
+
+
+def canopy_constants(rho, p):
+    """Density-dependent canopy properties: structure + enclosed air, apparent mass."""
+    cst = np.empty(CST_SIZE)
+    m_s = p[STRUCT_MASS_AT]
+    cg_s = p[STRUCT_CG_AT:STRUCT_CG_AT + 3]
+    m_air = rho * p[AIR_VOLUME_AT]
+    cg_air = p[AIR_CENTROID_AT:AIR_CENTROID_AT + 3]
+    m_c = m_s + m_air
+    rho_c = (m_s * cg_s + m_air * cg_air) / m_c
+    d_s = cg_s - rho_c
+    d_a = cg_air - rho_c
+    eye = np.eye(3)
+    i_c = (p[STRUCT_INERTIA_AT:STRUCT_INERTIA_AT + 9].reshape((3, 3))
+           + m_s * (np.dot(d_s, d_s) * eye - np.outer(d_s, d_s))
+           + rho * p[AIR_INERTIA_PER_RHO_AT:AIR_INERTIA_PER_RHO_AT + 9].reshape((3, 3))
+           + m_air * (np.dot(d_a, d_a) * eye - np.outer(d_a, d_a)))
+    cst[0] = m_c
+    cst[1:4] = rho_c
+    cst[4:13] = i_c.ravel()
+    for k in range(3):
+        cst[13 + k] = rho * p[AM_TRANS_PER_RHO_AT + k]
+        cst[16 + k] = rho * p[AM_ROT_PER_RHO_AT + k]
+    cst[19] = rho
+    return cst
+
+
 def rhs_into(x, controls, env, p, xdot, aux):
     """Fill xdot (state derivative) and aux (named in ``packed``) for state x."""
+    rhs_core(x, controls, env, p, canopy_constants(env[ENV_DENSITY_AT], p), xdot, aux)
+
+
+def rhs_core(x, controls, env, p, cst, xdot, aux):
+    """rhs_into with the density-dependent canopy constants already computed."""
     rho = env[ENV_DENSITY_AT]
     wind_c = env[ENV_WIND_CANOPY_NED_AT:ENV_WIND_CANOPY_NED_AT + 3]
     wind_b = env[ENV_WIND_PAYLOAD_NED_AT:ENV_WIND_PAYLOAD_NED_AT + 3]
@@ -235,24 +269,17 @@ def rhs_into(x, controls, env, p, xdot, aux):
     # Canopy mass properties: structure plus the (weightless) enclosed air.
     m_s = p[STRUCT_MASS_AT]
     cg_s = p[STRUCT_CG_AT:STRUCT_CG_AT + 3]
-    m_air = rho * p[AIR_VOLUME_AT]
-    cg_air = p[AIR_CENTROID_AT:AIR_CENTROID_AT + 3]
-    m_c = m_s + m_air
-    rho_c = (m_s * cg_s + m_air * cg_air) / m_c
-    d_s = cg_s - rho_c
-    d_a = cg_air - rho_c
+    m_c = cst[0]
+    rho_c = cst[1:4]
+    i_c = cst[4:13].reshape((3, 3))
     eye = np.eye(3)
-    i_c = (p[STRUCT_INERTIA_AT:STRUCT_INERTIA_AT + 9].reshape((3, 3))
-           + m_s * (np.dot(d_s, d_s) * eye - np.outer(d_s, d_s))
-           + rho * p[AIR_INERTIA_PER_RHO_AT:AIR_INERTIA_PER_RHO_AT + 9].reshape((3, 3))
-           + m_air * (np.dot(d_a, d_a) * eye - np.outer(d_a, d_a)))
 
     # Apparent mass at its centre M.
     i_f = np.zeros((3, 3))
     i_m = np.zeros((3, 3))
     for k in range(3):
-        i_f[k, k] = rho * p[AM_TRANS_PER_RHO_AT + k]
-        i_m[k, k] = rho * p[AM_ROT_PER_RHO_AT + k]
+        i_f[k, k] = cst[13 + k]
+        i_m[k, k] = cst[16 + k]
     rho_m = p[AM_CENTER_AT:AM_CENTER_AT + 3]
     v_rel_c = mv3(rct, v_j - wind_c)              # joint velocity through the air, canopy frame
     v_m = v_rel_c + cross(wc, rho_m)
@@ -393,10 +420,11 @@ def rk4_step(x, controls, env, p, dt):
     k3 = np.empty(STATE_SIZE)
     k4 = np.empty(STATE_SIZE)
     aux = np.empty(AUX_SIZE)
-    rhs_into(x, controls, env, p, k1, aux)
-    rhs_into(x + 0.5 * dt * k1, controls, env, p, k2, aux)
-    rhs_into(x + 0.5 * dt * k2, controls, env, p, k3, aux)
-    rhs_into(x + dt * k3, controls, env, p, k4, aux)
+    cst = canopy_constants(env[ENV_DENSITY_AT], p)
+    rhs_core(x, controls, env, p, cst, k1, aux)
+    rhs_core(x + 0.5 * dt * k1, controls, env, p, cst, k2, aux)
+    rhs_core(x + 0.5 * dt * k2, controls, env, p, cst, k3, aux)
+    rhs_core(x + dt * k3, controls, env, p, cst, k4, aux)
     out = x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
     normalise_quaternions(out)
     return out

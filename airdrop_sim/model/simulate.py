@@ -41,6 +41,10 @@ class Plant:
         return cls(params, pack(params), best() if compiled else NUMPY, ground_altitude_m)
 
     @property
+    def _payload_depth_m(self) -> float:
+        return self.params.payload.joint_to_cg_m + 0.5 * self.params.payload.size_m[2]
+
+    @property
     def step_s(self) -> float:
         return self.params.integration.step_s
 
@@ -49,7 +53,9 @@ class Plant:
         pos = x[st.JOINT_POSITION_NED]
         rho = isa_density_kgpm3(self.ground_altitude_m - pos[2])
         if wind is None:
-            return st.make_env(rho)
+            env = np.zeros(st.ENV_SIZE)
+            env[st.ENV_DENSITY_AT] = rho
+            return env
         rc = quat_to_dcm(x[st.CANOPY_QUAT])
         rb = quat_to_dcm(x[st.PAYLOAD_QUAT])
         p = self.packed
@@ -69,9 +75,10 @@ class Plant:
 
     def payload_bottom_height_m(self, x: np.ndarray) -> float:
         """Height above ground of the payload's lowest point along its z axis [m]."""
-        rb = quat_to_dcm(x[st.PAYLOAD_QUAT])
-        below = self.params.payload.joint_to_cg_m + 0.5 * self.params.payload.size_m[2]
-        return -(x[st.JOINT_POSITION_NED][2] + rb[2, 2] * below)
+        at = st.PAYLOAD_QUAT_AT
+        qw, qx, qy, qz = x[at], x[at + 1], x[at + 2], x[at + 3]
+        r22 = 1.0 - 2.0 * (qx * qx + qy * qy) / (qw * qw + qx * qx + qy * qy + qz * qz)
+        return -(x[st.JOINT_POSITION_NED_AT + 2] + r22 * self._payload_depth_m)
 
 
 @dataclass(frozen=True)
@@ -115,12 +122,16 @@ def simulate(plant: Plant, x0: np.ndarray, duration_s: float, *, controls=(0.0, 
     p = plant.packed
     touchdown = None
     t = t0_s
-    u = np.array(law(t, x), float)
+    last = None
+    u = None
     for i in range(n_steps):
-        u = _checked_controls(law(t, x), t)
+        lr = tuple(law(t, x))
+        if lr != last:
+            u = _checked_controls(lr, t)
+            last = lr
         env = plant.env(t, x, wind)
         x_new = k.rk4_step(x, u, env, p, dt)
-        if not np.all(np.isfinite(x_new)):
+        if not math.isfinite(x_new.sum()):
             raise FloatingPointError(f'state became non-finite at t = {t + dt:.3f} s')
         if stop_at_touchdown and plant.payload_bottom_height_m(x_new) <= 0.0:
             tau = _touchdown_fraction(plant, x, u, env, dt)
@@ -139,14 +150,17 @@ def simulate(plant: Plant, x0: np.ndarray, duration_s: float, *, controls=(0.0, 
             us.append(u)
         if progress is not None and (i + 1) % 1000 == 0:
             progress(t)
-    us.append(u)
+    if u is None:
+        u = _checked_controls(law(t, x), t)
+    us.insert(0, us[0] if us else u)
     return Trajectory(np.array(ts), np.array(xs), np.array(us[:len(ts)]), touchdown)
 
 
-def _checked_controls(u, t) -> np.ndarray:
-    u = np.asarray(u, dtype=float)
-    if u.shape != (2,) or not np.all(np.isfinite(u)) or np.any(u < 0) or np.any(u > 1):
-        raise ValueError(f'brake inputs must be two fractions in [0, 1], got {u!r} at t = {t} s')
+def _checked_controls(lr, t) -> np.ndarray:
+    u = np.asarray(lr, dtype=float)
+    # NaN fails both comparisons, so it is refused too.
+    if u.shape != (2,) or not (0.0 <= u[0] <= 1.0 and 0.0 <= u[1] <= 1.0):
+        raise ValueError(f'brake inputs must be two fractions in [0, 1], got {lr!r} at t = {t} s')
     return u
 
 

@@ -1,0 +1,41 @@
+"""Shared pieces of the command-line tools: argument parsing helpers and output."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from airdrop_sim.params_io import ParameterError
+
+
+def float_list(text: str) -> list[float]:
+    """Parse '0,2500,5000' into floats; argparse reports the error."""
+    try:
+        values = [float(v) for v in text.split(',') if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'expected comma-separated numbers, got {text!r}')
+    if not values or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f'expected finite numbers, got {text!r}')
+    return values
+
+
+def print_json(obj) -> None:
+    json.dump(obj, sys.stdout, indent=2, allow_nan=False)
+    sys.stdout.write('\n')
+
+
+def fail(message: str, code: int = 2) -> int:
+    print(f'error: {message}', file=sys.stderr)
+    return code
+
+
+def run(main_body) -> int:
+    """Run a CLI body, turning expected errors into a message and exit code 2."""
+    try:
+        return main_body() or 0
+    except ParameterError as err:
+        return fail(str(err))
+    except (ValueError, RuntimeError, OSError) as err:
+        return fail(str(err))
