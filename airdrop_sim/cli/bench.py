@@ -12,7 +12,7 @@ from airdrop_sim.analysis.trim import trim_glide
 from airdrop_sim.cli.common import print_json, run
 from airdrop_sim.model import packed as pk
 from airdrop_sim.model import state as st
-from airdrop_sim.model.accelerate import COMPILED, NUMPY
+from airdrop_sim.model.accelerate import NUMPY, compiled
 from airdrop_sim.model.presets import DEFAULT_PRESET, load_params
 from airdrop_sim.model.simulate import Plant, simulate
 
@@ -52,7 +52,7 @@ def measure(preset: str, duration_s: float, progress=None) -> dict:
                     progress=progress)
     wall = time.perf_counter() - t0
     steps = round(duration_s / plant.step_s)
-    kernel = COMPILED if COMPILED is not None else NUMPY
+    kernel = compiled() or NUMPY
     env = plant.env(0.0, x0)
     u = np.array([0.0, 0.1])
     kernel.rk4_steps(x0, u, env, plant.packed, plant.step_s, 10)
@@ -62,7 +62,7 @@ def measure(preset: str, duration_s: float, progress=None) -> dict:
     return {
         'preset': params.name,
         'step_s': plant.step_s,
-        'compiled': COMPILED is not None,
+        'compiled': compiled() is not None,
         'sim_s_per_wall_s': duration_s / wall,
         'rhs_eval_us': _rhs_us(kernel, plant, x0, 20000),
         'rhs_eval_numpy_us': _rhs_us(NUMPY, plant, x0, 300),
