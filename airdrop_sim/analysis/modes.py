@@ -42,9 +42,11 @@ class Mode:
 
     @property
     def damping(self) -> float:
-        """Damping ratio; +1 / -1 for a stable / unstable real root."""
+        """Damping ratio; +1 / -1 for a stable / unstable real root, 0 for a zero root."""
         lam = self.eigenvalue
         if not self.oscillatory:
+            if abs(lam.real) < 1e-9:
+                return 0.0
             return 1.0 if lam.real < 0 else -1.0
         return -lam.real / abs(lam)
 
