@@ -264,7 +264,8 @@ def test_json_form():
             assert data['damping'] == pytest.approx(-re / math.hypot(re, im), rel=1e-12)
         else:
             assert data['period_s'] is None
-            assert data['damping'] in (1.0, -1.0)
+            expected = 0.0 if abs(re) < 1e-9 else (1.0 if re < 0 else -1.0)
+            assert data['damping'] == expected
     sp = mode_by_name(modes, 'short_period').to_json()
     assert sp['eigenvalue'] == pytest.approx(list(SHORT_PERIOD), abs=1e-9)
     assert sp['period_s'] == pytest.approx(2 * math.pi / SHORT_PERIOD[1], rel=1e-9)
