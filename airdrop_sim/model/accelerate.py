@@ -17,7 +17,9 @@ import warnings
 
 from airdrop_sim.model import kernel
 
-_FUNCTIONS = ('cross', 'skew', 'mm3', 'mv3', 'mtv3', 'solve_in_place', 'quat_to_dcm', 'quat_rate', 'relative_rotation_vector',
+_FUNCTIONS = ('vec', 'add', 'sub', 'scale', 'dot', 'cross', 'mv', 'mtv', 'skew', 'put_product',
+              'put_product_t', 'solve_in_place', 'quat_to_dcm', 'quat_rate_into',
+              'relative_rotation_vector',
               'canopy_air_loads', 'canopy_constants', 'rhs_core', 'rhs_into', 'normalise_quaternions', 'rk4_step',
               'rk4_steps')
 

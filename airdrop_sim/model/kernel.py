@@ -49,16 +49,51 @@ from airdrop_sim.model.state import (
 MIN_AIRSPEED_MPS = 0.1   # below this the rate derivatives are not defined
 
 
+# 3-vectors travel as tuples inside the kernel: numba keeps them on the stack, where
+# small numpy arrays would each cost a heap allocation.
+
+def vec(a, at):
+    return (a[at], a[at + 1], a[at + 2])
+
+
+def add(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
+
+
+def sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def scale(a, k):
+    return (a[0] * k, a[1] * k, a[2] * k)
+
+
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
 def cross(a, b):
-    out = np.empty(3)
-    out[0] = a[1] * b[2] - a[2] * b[1]
-    out[1] = a[2] * b[0] - a[0] * b[2]
-    out[2] = a[0] * b[1] - a[1] * b[0]
-    return out
+    return (a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0])
+
+
+def mv(m, v):
+    """m @ v for a 3x3 array m."""
+    return (m[0, 0] * v[0] + m[0, 1] * v[1] + m[0, 2] * v[2],
+            m[1, 0] * v[0] + m[1, 1] * v[1] + m[1, 2] * v[2],
+            m[2, 0] * v[0] + m[2, 1] * v[1] + m[2, 2] * v[2])
+
+
+def mtv(m, v):
+    """m.T @ v for a 3x3 array m."""
+    return (m[0, 0] * v[0] + m[1, 0] * v[1] + m[2, 0] * v[2],
+            m[0, 1] * v[0] + m[1, 1] * v[1] + m[2, 1] * v[2],
+            m[0, 2] * v[0] + m[1, 2] * v[1] + m[2, 2] * v[2])
 
 
 def skew(a):
-    """[a]x, so that skew(a) @ b == cross(a, b)."""
+    """[a]x as a 3x3 array, so that skew(a) @ b == cross(a, b)."""
     out = np.zeros((3, 3))
     out[0, 1] = -a[2]
     out[0, 2] = a[1]
@@ -69,28 +104,20 @@ def skew(a):
     return out
 
 
-def mm3(a, b):
-    """3x3 matrix product (written out: numba's @ calls BLAS, slow at this size)."""
-    out = np.empty((3, 3))
+def put_product(a, row, col, m1, m2, k):
+    """a[row:row+3, col:col+3] += k * m1 @ m2 (3x3 arrays)."""
     for i in range(3):
         for j in range(3):
-            out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j]
-    return out
+            a[row + i, col + j] += k * (m1[i, 0] * m2[0, j] + m1[i, 1] * m2[1, j]
+                                        + m1[i, 2] * m2[2, j])
 
 
-def mv3(a, v):
-    out = np.empty(3)
+def put_product_t(a, row, col, m1, m2, k):
+    """a[row:row+3, col:col+3] += k * m1 @ m2.T (3x3 arrays)."""
     for i in range(3):
-        out[i] = a[i, 0] * v[0] + a[i, 1] * v[1] + a[i, 2] * v[2]
-    return out
-
-
-def mtv3(a, v):
-    """a.T @ v."""
-    out = np.empty(3)
-    for i in range(3):
-        out[i] = a[0, i] * v[0] + a[1, i] * v[1] + a[2, i] * v[2]
-    return out
+        for j in range(3):
+            a[row + i, col + j] += k * (m1[i, 0] * m2[j, 0] + m1[i, 1] * m2[j, 1]
+                                        + m1[i, 2] * m2[j, 2])
 
 
 def solve_in_place(a, b):
@@ -144,14 +171,13 @@ def quat_to_dcm(q):
     return r
 
 
-def quat_rate(q, w):
-    """dq/dt for body rates w (body frame)."""
-    out = np.empty(4)
-    out[0] = -0.5 * (q[1] * w[0] + q[2] * w[1] + q[3] * w[2])
-    out[1] = 0.5 * (q[0] * w[0] + q[2] * w[2] - q[3] * w[1])
-    out[2] = 0.5 * (q[0] * w[1] + q[3] * w[0] - q[1] * w[2])
-    out[3] = 0.5 * (q[0] * w[2] + q[1] * w[1] - q[2] * w[0])
-    return out
+def quat_rate_into(x, at, w, xdot):
+    """xdot[at:at+4] = dq/dt of the quaternion x[at:at+4] for body rates w (body frame)."""
+    q0, q1, q2, q3 = x[at], x[at + 1], x[at + 2], x[at + 3]
+    xdot[at] = -0.5 * (q1 * w[0] + q2 * w[1] + q3 * w[2])
+    xdot[at + 1] = 0.5 * (q0 * w[0] + q2 * w[2] - q3 * w[1])
+    xdot[at + 2] = 0.5 * (q0 * w[1] + q3 * w[0] - q1 * w[2])
+    xdot[at + 3] = 0.5 * (q0 * w[2] + q1 * w[1] - q2 * w[0])
 
 
 def relative_rotation_vector(r_rel):
@@ -159,27 +185,23 @@ def relative_rotation_vector(r_rel):
     tr = r_rel[0, 0] + r_rel[1, 1] + r_rel[2, 2]
     c = max(-1.0, min(1.0, 0.5 * (tr - 1.0)))
     angle = math.acos(c)
-    v = np.empty(3)
-    v[0] = r_rel[2, 1] - r_rel[1, 2]
-    v[1] = r_rel[0, 2] - r_rel[2, 0]
-    v[2] = r_rel[1, 0] - r_rel[0, 1]
+    v = (r_rel[2, 1] - r_rel[1, 2], r_rel[0, 2] - r_rel[2, 0], r_rel[1, 0] - r_rel[0, 1])
     s = math.sin(angle)
     if s < 1e-9:
-        return 0.5 * v          # small-angle limit: (R - R^T)/2 -> [phi]x
-    return v * (angle / (2.0 * s))
+        return scale(v, 0.5)    # small-angle limit: (R - R^T)/2 -> [phi]x
+    return scale(v, angle / (2.0 * s))
 
 
 def canopy_air_loads(v_air_frd, rates_frd, brake_left, brake_right, rho, p):
     """Canopy force and moment at the aero reference point, canopy frame.
 
-    Returns (force [N], moment about the reference point [N m], airspeed, alpha, beta, qbar).
+    Returns (force [N], moment about the reference point [N m], airspeed, alpha, beta, qbar);
+    force and moment are 3-tuples.
     """
     u, v, w = v_air_frd[0], v_air_frd[1], v_air_frd[2]
     speed = math.sqrt(u * u + v * v + w * w)
-    force = np.zeros(3)
-    moment = np.zeros(3)
     if speed < 1e-9:
-        return force, moment, 0.0, 0.0, 0.0, 0.0
+        return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0, 0.0, 0.0, 0.0
     alpha = math.atan2(w, u)
     beta = math.asin(max(-1.0, min(1.0, v / speed)))
     c = p[COEFF_AT:COEFF_AT + 19]
@@ -204,12 +226,11 @@ def canopy_air_loads(v_air_frd, rates_frd, brake_left, brake_right, rho, p):
     qs = qbar * p[AREA_AT]
     uw = math.sqrt(u * u + w * w)
     # Drag opposes the air velocity; lift is normal to it in the symmetry plane.
-    force[0] = qs * (-c_drag * u / speed + (c_lift * w / uw if uw > 1e-9 else 0.0))
-    force[1] = qs * (-c_drag * v / speed + c_side)
-    force[2] = qs * (-c_drag * w / speed - (c_lift * u / uw if uw > 1e-9 else 0.0))
-    moment[0] = qs * span * c_roll
-    moment[1] = qs * chord * c_pitch
-    moment[2] = qs * span * c_yaw
+    lift_x = c_lift * w / uw if uw > 1e-9 else 0.0
+    lift_z = -c_lift * u / uw if uw > 1e-9 else 0.0
+    force = (qs * (-c_drag * u / speed + lift_x), qs * (-c_drag * v / speed + c_side),
+             qs * (-c_drag * w / speed + lift_z))
+    moment = (qs * span * c_roll, qs * chord * c_pitch, qs * span * c_yaw)
     return force, moment, speed, alpha, beta, qbar
 
 
@@ -250,61 +271,50 @@ def rhs_into(x, controls, env, p, xdot, aux):
 def rhs_core(x, controls, env, p, cst, xdot, aux):
     """rhs_into with the density-dependent canopy constants already computed."""
     rho = env[ENV_DENSITY_AT]
-    wind_c = env[ENV_WIND_CANOPY_NED_AT:ENV_WIND_CANOPY_NED_AT + 3]
-    wind_b = env[ENV_WIND_PAYLOAD_NED_AT:ENV_WIND_PAYLOAD_NED_AT + 3]
+    wind_c = vec(env, ENV_WIND_CANOPY_NED_AT)
+    wind_b = vec(env, ENV_WIND_PAYLOAD_NED_AT)
     g = p[GRAVITY_AT]
-    g_ned = np.zeros(3)
-    g_ned[2] = g
+    v_j = vec(x, JOINT_VELOCITY_NED_AT)
+    wc = vec(x, CANOPY_RATES_FRD_AT)
+    wb = vec(x, PAYLOAD_RATES_FRD_AT)
+    rc = quat_to_dcm(x[CANOPY_QUAT_AT:CANOPY_QUAT_AT + 4])
+    rb = quat_to_dcm(x[PAYLOAD_QUAT_AT:PAYLOAD_QUAT_AT + 4])
 
-    v_j = x[JOINT_VELOCITY_NED_AT:JOINT_VELOCITY_NED_AT + 3]
-    qc = x[CANOPY_QUAT_AT:CANOPY_QUAT_AT + 4]
-    qb = x[PAYLOAD_QUAT_AT:PAYLOAD_QUAT_AT + 4]
-    wc = x[CANOPY_RATES_FRD_AT:CANOPY_RATES_FRD_AT + 3]
-    wb = x[PAYLOAD_RATES_FRD_AT:PAYLOAD_RATES_FRD_AT + 3]
-    rc = quat_to_dcm(qc)
-    rb = quat_to_dcm(qb)
-    rct = rc.T.copy()
-    rbt = rb.T.copy()
-
-    # Canopy mass properties: structure plus the (weightless) enclosed air.
+    # Canopy mass properties (structure plus the weightless enclosed air), apparent mass.
     m_s = p[STRUCT_MASS_AT]
-    cg_s = p[STRUCT_CG_AT:STRUCT_CG_AT + 3]
+    cg_s = vec(p, STRUCT_CG_AT)
     m_c = cst[0]
-    rho_c = cst[1:4]
+    rho_c = vec(cst, 1)
     i_c = cst[4:13].reshape((3, 3))
-    eye = np.eye(3)
-
-    # Apparent mass at its centre M.
-    i_f = np.zeros((3, 3))
-    i_m = np.zeros((3, 3))
-    for k in range(3):
-        i_f[k, k] = cst[13 + k]
-        i_m[k, k] = cst[16 + k]
-    rho_m = p[AM_CENTER_AT:AM_CENTER_AT + 3]
-    v_rel_c = mv3(rct, v_j - wind_c)              # joint velocity through the air, canopy frame
-    v_m = v_rel_c + cross(wc, rho_m)
-    mom_f = mv3(i_f, v_m)
-    f_am0 = mv3(i_f, cross(wc, v_rel_c)) - cross(wc, mom_f)
-    d_m = rho_m - rho_c
+    f_diag = vec(cst, 13)
+    m_diag = vec(cst, 16)
+    rho_m = vec(p, AM_CENTER_AT)
+    v_rel_c = mtv(rc, sub(v_j, wind_c))      # joint velocity through the air, canopy frame
+    v_m = add(v_rel_c, cross(wc, rho_m))
+    mom_f = (f_diag[0] * v_m[0], f_diag[1] * v_m[1], f_diag[2] * v_m[2])
+    t_am = cross(wc, v_rel_c)
+    f_am0 = sub((f_diag[0] * t_am[0], f_diag[1] * t_am[1], f_diag[2] * t_am[2]),
+                cross(wc, mom_f))
+    d_m = sub(rho_m, rho_c)
 
     # Canopy air loads at the reference point A.
-    rho_a = p[AERO_POINT_AT:AERO_POINT_AT + 3]
-    v_a = v_rel_c + cross(wc, rho_a)
+    rho_a = vec(p, AERO_POINT_AT)
+    v_a = add(v_rel_c, cross(wc, rho_a))
     bl = controls[BRAKE_LEFT_AT]
     br = controls[BRAKE_RIGHT_AT]
     f_aero, m_aero_a, speed, alpha, beta, qbar = canopy_air_loads(v_a, wc, bl, br, rho, p)
-    v_a_inertial = mv3(rct, v_j) + cross(wc, rho_a)
-    power_aero = np.dot(f_aero, v_a_inertial) + np.dot(m_aero_a, wc)
-    m_canopy = m_aero_a + cross(rho_a - rho_c, f_aero)
-    f_canopy = f_aero.copy()
+    v_j_c = mtv(rc, v_j)
+    v_a_inertial = add(v_j_c, cross(wc, rho_a))
+    power_aero = dot(f_aero, v_a_inertial) + dot(m_aero_a, wc)
+    fcx, fcy, fcz = f_aero
+    mc = add(m_aero_a, cross(sub(rho_a, rho_c), f_aero))
+    mcx, mcy, mcz = mc
 
     # Suspension lines: slender cylinders, drag of the velocity normal to the lines.
-    e_line = p[LINE_DIRECTION_AT:LINE_DIRECTION_AT + 3]
+    ex, ey, ez = vec(p, LINE_DIRECTION_AT)
     line_len = p[LINE_LENGTH_AT]
-    wind_b_c = mv3(rct, wind_b)
-    wind_c_c = mv3(rct, wind_c)
-    v_j_c = mv3(rct, v_j)
-    ex, ey, ez = e_line[0], e_line[1], e_line[2]
+    wind_b_c = mtv(rc, wind_b)
+    wind_c_c = mtv(rc, wind_c)
     for k in range(LINE_POINTS):
         s = p[LINE_STATIONS_AT + k]
         frac = s / line_len
@@ -320,89 +330,115 @@ def rhs_core(x, controls, env, p, cst, xdot, aux):
         nx, ny, nz = vx - along * ex, vy - along * ey, vz - along * ez
         k_drag = -0.5 * rho * p[LINE_WEIGHTS_AT + k] * math.sqrt(nx * nx + ny * ny + nz * nz)
         fx, fy, fz = k_drag * nx, k_drag * ny, k_drag * nz
-        f_canopy[0] += fx
-        f_canopy[1] += fy
-        f_canopy[2] += fz
+        fcx += fx
+        fcy += fy
+        fcz += fz
         lx, ly, lz = rx - rho_c[0], ry - rho_c[1], rz - rho_c[2]
-        m_canopy[0] += ly * fz - lz * fy
-        m_canopy[1] += lz * fx - lx * fz
-        m_canopy[2] += lx * fy - ly * fx
+        mcx += ly * fz - lz * fy
+        mcy += lz * fx - lx * fz
+        mcz += lx * fy - ly * fx
         power_aero += fx * vix + fy * viy + fz * viz
 
     # Canopy structure weight acts at the structure's own mass centre.
-    w_s = m_s * mv3(rct, g_ned)
-    f_canopy += w_s
-    m_canopy += cross(cg_s - rho_c, w_s)
+    w_s = (m_s * g * rc[2, 0], m_s * g * rc[2, 1], m_s * g * rc[2, 2])   # R_c^T (0, 0, m g)
+    m_w = cross(sub(cg_s, rho_c), w_s)
+    f_canopy = (fcx + w_s[0], fcy + w_s[1], fcz + w_s[2])
+    m_canopy = (mcx + m_w[0], mcy + m_w[1], mcz + m_w[2])
 
     # Payload: drag at its mass centre.
     m_b = p[PAYLOAD_MASS_AT]
-    rho_b = p[PAYLOAD_CG_AT:PAYLOAD_CG_AT + 3]
+    rho_b = vec(p, PAYLOAD_CG_AT)
     i_b = p[PAYLOAD_INERTIA_AT:PAYLOAD_INERTIA_AT + 9].reshape((3, 3))
-    v_b_in = mv3(rbt, v_j) + cross(wb, rho_b)
-    v_b = v_b_in - mv3(rbt, wind_b)
-    vb = math.sqrt(np.dot(v_b, v_b))
-    f_b = -0.5 * rho * p[PAYLOAD_DRAG_AREA_AT] * vb * v_b
-    power_aero += np.dot(f_b, v_b_in)
+    v_b_in = add(mtv(rb, v_j), cross(wb, rho_b))
+    v_b = sub(v_b_in, mtv(rb, wind_b))
+    k_b = -0.5 * rho * p[PAYLOAD_DRAG_AREA_AT] * math.sqrt(dot(v_b, v_b))
+    f_b = scale(v_b, k_b)
+    power_aero += dot(f_b, v_b_in)
 
     # Joint spring-damper on the relative rotation (payload w.r.t. canopy).
-    r_rel = mm3(rct, rb)
+    r_rel = np.empty((3, 3))                 # rc^T rb: payload -> canopy
+    for i in range(3):
+        for j in range(3):
+            r_rel[i, j] = rc[0, i] * rb[0, j] + rc[1, i] * rb[1, j] + rc[2, i] * rb[2, j]
     phi = relative_rotation_vector(r_rel)
-    w_rel = wb - mtv3(r_rel, wc)
-    tau_b = np.zeros(3)
-    for k in range(3):
-        tau_b[k] = -(p[JOINT_STIFFNESS_AT + k] * phi[k] + p[JOINT_DAMPING_AT + k] * w_rel[k])
-    tau_c = -mv3(r_rel, tau_b)
-    power_joint = np.dot(tau_b, w_rel)
+    w_rel = sub(wb, mtv(r_rel, wc))
+    tau_b = (-(p[JOINT_STIFFNESS_AT] * phi[0] + p[JOINT_DAMPING_AT] * w_rel[0]),
+             -(p[JOINT_STIFFNESS_AT + 1] * phi[1] + p[JOINT_DAMPING_AT + 1] * w_rel[1]),
+             -(p[JOINT_STIFFNESS_AT + 2] * phi[2] + p[JOINT_DAMPING_AT + 2] * w_rel[2]))
+    tau_c = scale(mv(r_rel, tau_b), -1.0)
+    power_joint = dot(tau_b, w_rel)
 
-    # The 12x12 system.
+    # The 12x12 system; unknowns a_J (NED), dw_c (canopy), dw_b (payload), F_J (NED).
     a = np.zeros((12, 12))
-    b = np.zeros(12)
+    b = np.empty(12)
     sk_b = skew(rho_b)
     sk_c = skew(rho_c)
     sk_m = skew(rho_m)
     sk_d = skew(d_m)
-    sk_di_f = mm3(sk_d, i_f)
-    a[0:3, 0:3] = m_b * eye
-    a[0:3, 6:9] = -m_b * mm3(rb, sk_b)
-    a[0:3, 9:12] = -eye
-    b[0:3] = mv3(rb, f_b) + m_b * g_ned - m_b * mv3(rb, cross(wb, cross(wb, rho_b)))
-
-    a[3:6, 0:3] = mm3(m_c * eye + i_f, rct)
-    a[3:6, 3:6] = -(m_c * sk_c + mm3(i_f, sk_m))
-    a[3:6, 9:12] = rct
-    b[3:6] = f_canopy - m_c * cross(wc, cross(wc, rho_c)) + f_am0
-
-    a[6:9, 6:9] = i_b
-    a[6:9, 9:12] = mm3(sk_b, rbt)
-    b[6:9] = tau_b - cross(wb, mv3(i_b, wb))
-
-    a[9:12, 0:3] = mm3(sk_di_f, rct)
-    a[9:12, 3:6] = i_c + i_m - mm3(sk_di_f, sk_m)
-    a[9:12, 9:12] = -mm3(sk_c, rct)
-    munk = np.zeros(3)
+    # payload translation, NED
+    put_product(a, 0, 6, rb, sk_b, -m_b)
+    for i in range(3):
+        a[i, i] = m_b
+        a[i, 9 + i] = -1.0
+    ww = mv(rb, cross(wb, cross(wb, rho_b)))
+    fb_n = mv(rb, f_b)
+    b[0] = fb_n[0] - m_b * ww[0]
+    b[1] = fb_n[1] - m_b * ww[1]
+    b[2] = fb_n[2] + m_b * g - m_b * ww[2]
+    # canopy translation, canopy frame
+    cc = cross(wc, cross(wc, rho_c))
+    for i in range(3):
+        for j in range(3):
+            a[3 + i, j] = (m_c + f_diag[i]) * rc[j, i]
+            a[3 + i, 3 + j] = -(m_c * sk_c[i, j] + f_diag[i] * sk_m[i, j])
+            a[3 + i, 9 + j] = rc[j, i]
+        b[3 + i] = f_canopy[i] - m_c * cc[i] + f_am0[i]
+    # payload rotation about its mass centre, payload frame
+    put_product_t(a, 6, 9, sk_b, rb, 1.0)
+    gyro_b = cross(wb, mv(i_b, wb))
+    for i in range(3):
+        for j in range(3):
+            a[6 + i, 6 + j] = i_b[i, j]
+        b[6 + i] = tau_b[i] - gyro_b[i]
+    # canopy rotation about its mass centre, canopy frame
+    sk_di_f = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            sk_di_f[i, j] = sk_d[i, j] * f_diag[j]
+    put_product_t(a, 9, 0, sk_di_f, rc, 1.0)
+    put_product(a, 9, 3, sk_di_f, sk_m, -1.0)
+    put_product_t(a, 9, 9, sk_c, rc, -1.0)
+    for i in range(3):
+        a[9 + i, 3 + i] += m_diag[i]
+        for j in range(3):
+            a[9 + i, 3 + j] += i_c[i, j]
+    gyro_c = cross(wc, mv(i_c, wc))
+    gyro_m = cross(wc, (m_diag[0] * wc[0], m_diag[1] * wc[1], m_diag[2] * wc[2]))
+    munk = (0.0, 0.0, 0.0)
     if p[MUNK_AT] > 0.5:
         munk = cross(v_m, mom_f)
-    b[9:12] = (m_canopy + tau_c - cross(wc, mv3(i_c, wc)) - cross(wc, mv3(i_m, wc)) - munk
-               + mv3(sk_d, f_am0))
+    lever_am = mv(sk_d, f_am0)
+    for i in range(3):
+        b[9 + i] = (m_canopy[i] + tau_c[i] - gyro_c[i] - gyro_m[i] - munk[i] + lever_am[i])
 
     solve_in_place(a, b)
-    sol = b
 
-    xdot[JOINT_POSITION_NED_AT:JOINT_POSITION_NED_AT + 3] = v_j
-    xdot[JOINT_VELOCITY_NED_AT:JOINT_VELOCITY_NED_AT + 3] = sol[0:3]
-    xdot[CANOPY_QUAT_AT:CANOPY_QUAT_AT + 4] = quat_rate(qc, wc)
-    xdot[PAYLOAD_QUAT_AT:PAYLOAD_QUAT_AT + 4] = quat_rate(qb, wb)
-    xdot[CANOPY_RATES_FRD_AT:CANOPY_RATES_FRD_AT + 3] = sol[3:6]
-    xdot[PAYLOAD_RATES_FRD_AT:PAYLOAD_RATES_FRD_AT + 3] = sol[6:9]
+    xdot[JOINT_POSITION_NED_AT:JOINT_POSITION_NED_AT + 3] = x[JOINT_VELOCITY_NED_AT:JOINT_VELOCITY_NED_AT + 3]
+    xdot[JOINT_VELOCITY_NED_AT:JOINT_VELOCITY_NED_AT + 3] = b[0:3]
+    quat_rate_into(x, CANOPY_QUAT_AT, wc, xdot)
+    quat_rate_into(x, PAYLOAD_QUAT_AT, wb, xdot)
+    xdot[CANOPY_RATES_FRD_AT:CANOPY_RATES_FRD_AT + 3] = b[3:6]
+    xdot[PAYLOAD_RATES_FRD_AT:PAYLOAD_RATES_FRD_AT + 3] = b[6:9]
 
-    aux[AUX_JOINT_FORCE_NED_AT:AUX_JOINT_FORCE_NED_AT + 3] = sol[9:12]
+    aux[AUX_JOINT_FORCE_NED_AT:AUX_JOINT_FORCE_NED_AT + 3] = b[9:12]
     aux[AUX_AIRSPEED_AT] = speed
     aux[AUX_ALPHA_AT] = alpha
     aux[AUX_BETA_AT] = beta
     aux[AUX_DYNAMIC_PRESSURE_AT] = qbar
     aux[AUX_AERO_POWER_AT] = power_aero
     aux[AUX_JOINT_POWER_AT] = power_joint
-    aux[AUX_FLUID_ENERGY_AT] = 0.5 * (np.dot(v_m, mom_f) + np.dot(wc, mv3(i_m, wc)))
+    aux[AUX_FLUID_ENERGY_AT] = 0.5 * (dot(v_m, mom_f) + m_diag[0] * wc[0] * wc[0]
+                                      + m_diag[1] * wc[1] * wc[1] + m_diag[2] * wc[2] * wc[2])
     aux[AUX_CANOPY_MASS_AT] = m_c
 
 
@@ -415,17 +451,24 @@ def normalise_quaternions(x):
 
 def rk4_step(x, controls, env, p, dt):
     """One classical RK4 step with controls and environment held over the step."""
-    k1 = np.empty(STATE_SIZE)
-    k2 = np.empty(STATE_SIZE)
-    k3 = np.empty(STATE_SIZE)
-    k4 = np.empty(STATE_SIZE)
+    n = x.shape[0]
+    k = np.empty((4, n))
+    xs = np.empty(n)
     aux = np.empty(AUX_SIZE)
     cst = canopy_constants(env[ENV_DENSITY_AT], p)
-    rhs_core(x, controls, env, p, cst, k1, aux)
-    rhs_core(x + 0.5 * dt * k1, controls, env, p, cst, k2, aux)
-    rhs_core(x + 0.5 * dt * k2, controls, env, p, cst, k3, aux)
-    rhs_core(x + dt * k3, controls, env, p, cst, k4, aux)
-    out = x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    rhs_core(x, controls, env, p, cst, k[0], aux)
+    for i in range(n):
+        xs[i] = x[i] + 0.5 * dt * k[0, i]
+    rhs_core(xs, controls, env, p, cst, k[1], aux)
+    for i in range(n):
+        xs[i] = x[i] + 0.5 * dt * k[1, i]
+    rhs_core(xs, controls, env, p, cst, k[2], aux)
+    for i in range(n):
+        xs[i] = x[i] + dt * k[2, i]
+    rhs_core(xs, controls, env, p, cst, k[3], aux)
+    out = np.empty(n)
+    for i in range(n):
+        out[i] = x[i] + (dt / 6.0) * (k[0, i] + 2.0 * k[1, i] + 2.0 * k[2, i] + k[3, i])
     normalise_quaternions(out)
     return out
 
