@@ -182,3 +182,41 @@ def _touchdown_fraction(plant: Plant, x, u, env, dt) -> float:
         else:
             hi, h_hi = tau, h
     return tau
+
+
+def simulate_adaptive(plant: Plant, x0: np.ndarray, duration_s: float, *,
+                      controls=(0.0, 0.0), wind=None, method: str = 'DOP853',
+                      rtol: float = 1e-9, atol: float = 1e-9, t0_s: float = 0.0,
+                      max_step_s: float = np.inf) -> Trajectory:
+    """Integrate with one of scipy's adaptive integrators, touchdown as a terminal event.
+
+    The environment is sampled at every evaluation (no hold over a step), so this is
+    also the reference the fixed-step RK4 is checked against.  Quaternions are
+    renormalised only inside the kernel's rotation matrices, so keep the tolerances tight.
+    """
+    from scipy.integrate import solve_ivp
+
+    law = controls if callable(controls) else _constant(controls)
+    xdot = np.empty(st.STATE_SIZE)
+    aux = np.empty(pk.AUX_SIZE)
+
+    def f(t, x):
+        u = _checked_controls(law(t, x), t)
+        plant.kernel.rhs_into(x, u, plant.env(t, x, wind), plant.packed, xdot, aux)
+        return xdot.copy()
+
+    def ground(t, x):
+        return plant.payload_bottom_height_m(x)
+    ground.terminal = True
+    ground.direction = -1
+
+    sol = solve_ivp(f, (t0_s, t0_s + duration_s), np.asarray(x0, float), method=method,
+                    rtol=rtol, atol=atol, events=ground, max_step=max_step_s)
+    if sol.status == -1:
+        raise RuntimeError(f'{method} failed: {sol.message}')
+    xs = sol.y.T.copy()
+    for at in (st.CANOPY_QUAT_AT, st.PAYLOAD_QUAT_AT):
+        xs[:, at:at + 4] /= np.linalg.norm(xs[:, at:at + 4], axis=1, keepdims=True)
+    us = np.array([_checked_controls(law(t, x), t) for t, x in zip(sol.t, xs)])
+    touchdown = float(sol.t_events[0][0]) if len(sol.t_events[0]) else None
+    return Trajectory(sol.t.copy(), xs, us, touchdown)
