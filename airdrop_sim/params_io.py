@@ -78,7 +78,8 @@ def _convert(path: str, value: Any, hint: Any, meta: Mapping) -> Any:
             item_hints = [args[0]] * len(value)
         else:
             item_hints = list(args)
-        length = meta.get('length', len(item_hints) if args[-1] is not Ellipsis else None)
+        fixed = None if args[-1] is Ellipsis else len(item_hints)
+        length = meta.get('length') or fixed
         if length is not None and len(value) != length:
             raise ParameterError(path, f'expected {length} entries, got {len(value)}')
         item_meta = {k: v for k, v in meta.items() if k != 'length'}
