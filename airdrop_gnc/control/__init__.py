@@ -1,0 +1,1 @@
+"""Control: heading/turn-rate control, allocation to the steering lines, master controller (no rclpy)."""
