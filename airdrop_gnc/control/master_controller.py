@@ -52,6 +52,8 @@ step (7) obeys any valid ground instruction.
 """
 from __future__ import annotations
 
+import functools
+
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
@@ -127,6 +129,9 @@ class MasterParams:
 
     @property
     def ground_limits(self) -> GroundCommandLimits:
+        return _ground_limits(self)
+
+    def _build_ground_limits(self) -> GroundCommandLimits:
         return GroundCommandLimits(
             max_age_s=self.max_command_age_s, max_future_s=self.max_command_future_s,
             mission_radius_m=self.mission_radius_m,
@@ -211,6 +216,12 @@ class MasterOutput:
     brake_sym: float | None = None
     delta_a: float | None = None
 
+
+
+@functools.lru_cache(maxsize=32)
+def _ground_limits(params: 'MasterParams') -> GroundCommandLimits:
+    # Built (and validated) once per parameter set: master_step runs every physics step.
+    return params._build_ground_limits()
 
 def check_mission(mission: Mission | Mapping, params: MasterParams) -> Mission:
     """Validate a mission at injection and return it as a ``Mission``.

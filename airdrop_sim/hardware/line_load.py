@@ -38,6 +38,7 @@ dynamics (stretch, flutter); a line cannot push, so the tension is never negativ
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -86,6 +87,21 @@ def line_tension_n(q_bar_pa, canopy_area_m2, deflection_fraction, params: LineLo
     Raises:
         ValueError: an input is not finite or is out of its range (the message names it).
     """
+    if isinstance(q_bar_pa, float) and isinstance(canopy_area_m2, float) \
+            and isinstance(deflection_fraction, float):
+        # scalar fast path (called every winch substep); NaN fails every comparison
+        if not (0.0 <= q_bar_pa < math.inf):
+            raise ValueError(f'line_tension_n: q_bar_pa must be finite and >= 0, '
+                             f'got {q_bar_pa!r}')
+        if not (0.0 < canopy_area_m2 < math.inf):
+            raise ValueError(f'line_tension_n: canopy_area_m2 must be finite and > 0, '
+                             f'got {canopy_area_m2!r}')
+        if not (0.0 <= deflection_fraction <= 1.0):
+            raise ValueError('line_tension_n: deflection_fraction must be finite and in '
+                             f'[0, 1], got {deflection_fraction!r}')
+        return q_bar_pa * canopy_area_m2 * (params.c_tension_0
+                                            + params.c_tension_per_deflection
+                                            * deflection_fraction)
     q = np.asarray(q_bar_pa, dtype=float)
     area = np.asarray(canopy_area_m2, dtype=float)
     frac = np.asarray(deflection_fraction, dtype=float)

@@ -8,7 +8,7 @@ import numpy as np
 
 from airdrop_sim.model import packed as pk
 from airdrop_sim.model import state as st
-from airdrop_sim.model.kernel import quat_to_dcm
+from airdrop_sim.model.kernel import cross, quat_to_dcm
 
 
 @dataclass(frozen=True)
@@ -32,9 +32,9 @@ def payload_truth(packed: np.ndarray, t_s: float, x: np.ndarray, xdot: np.ndarra
     wb = x[st.PAYLOAD_RATES_FRD]
     dwb = xdot[st.PAYLOAD_RATES_FRD]
     pos = x[st.JOINT_POSITION_NED] + rb @ rho_b
-    vel = x[st.JOINT_VELOCITY_NED] + rb @ np.cross(wb, rho_b)
-    acc = xdot[st.JOINT_VELOCITY_NED] + rb @ (np.cross(dwb, rho_b)
-                                              + np.cross(wb, np.cross(wb, rho_b)))
+    vel = x[st.JOINT_VELOCITY_NED] + rb @ np.array(cross(wb, rho_b))
+    rel_acc = np.add(cross(dwb, rho_b), cross(wb, cross(wb, rho_b)))
+    acc = xdot[st.JOINT_VELOCITY_NED] + rb @ rel_acc
     g = packed[pk.GRAVITY_AT]
     f_body = rb.T @ (acc - np.array([0.0, 0.0, g]))
     return PayloadTruth(t_s, pos, vel, acc, x[st.PAYLOAD_QUAT].copy(), wb.copy(), dwb.copy(),

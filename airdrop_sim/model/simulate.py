@@ -134,7 +134,7 @@ def simulate(plant: Plant, x0: np.ndarray, duration_s: float, *, controls=(0.0, 
         if not math.isfinite(x_new.sum()):
             raise FloatingPointError(f'state became non-finite at t = {t + dt:.3f} s')
         if stop_at_touchdown and plant.payload_bottom_height_m(x_new) <= 0.0:
-            tau = _touchdown_fraction(plant, x, u, env, dt)
+            tau = touchdown_step_s(plant, x, u, env, dt)
             x = k.rk4_step(x, u, env, p, tau)
             t += tau
             touchdown = t
@@ -164,7 +164,7 @@ def _checked_controls(lr, t) -> np.ndarray:
     return u
 
 
-def _touchdown_fraction(plant: Plant, x, u, env, dt) -> float:
+def touchdown_step_s(plant: Plant, x, u, env, dt) -> float:
     """Step length in (0, dt] at which the payload bottom reaches the ground."""
     k, p = plant.kernel, plant.packed
     h0 = plant.payload_bottom_height_m(x)
