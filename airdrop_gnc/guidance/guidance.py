@@ -1,0 +1,763 @@
+"""The guidance step: phases, their switching conditions, and the demands each one makes.
+
+Contract (python-control style, explicit time, no clocks inside)::
+
+    state = guidance_init(mission, params, t0_s)
+    state, command, changes = guidance_step(state, nav, wind, mission, params, t_s)
+
+called at ~4 Hz.  ``command`` is a :class:`GuidanceCommand`; ``changes`` is a tuple of
+:class:`PhaseChange` (the first step reports the initial phase, ``homing``).
+
+"Height needed" is ``planner.height_needed_m`` from the pose ``turn_lag_s`` ahead: flare
+height + the final leg at the nominal brake + the shortest air-mass (Dubins) path to the
+final-leg entry + ``arrival_height_margin_m``.  The final leg is flown into the wind
+(in calm air: along the bearing to the target while homing, then held); its planned
+length is the mission's, lengthened so the entry clears the loiter circle by
+``entry_clearance_turn_radii``.  "On the line" means within ``capture_heading_rad`` of the
+final heading, within the capture cross-track corridor and short of the flare point.
+
+Phases and switching conditions (checked in this order every step; several may fire in
+one step, each is reported):
+
+* ``homing``/``energy_management``/``final_approach`` -> ``homing`` when the mission's
+  target, loiter point or final-leg length changes (the new mission is flown from here);
+* any airborne phase -> ``landed`` when height <= ``landed_height_m``, or when |vertical
+  speed| < ``landed_vertical_speed_mps`` for ``landed_confirm_s`` below the flare height;
+* ``homing``/``energy_management``/``final_approach`` -> ``flare`` when height <=
+  ``mission.flare_height_m``.  ``release_cluster`` (the landing decision) is true from
+  that step on: the flare condition is the landing decision;
+* ``homing`` -> ``final_approach`` when (a) height <= height needed (no energy to burn),
+  or (b) on the line at least the mission's final length out and the brake alone can
+  absorb the excess (straight-in), or (c) on the line passing the entry and brake +
+  S-turns can absorb the excess (straight-in with S-turns);
+* ``homing`` -> ``energy_management`` within loiter radius + ``homing_capture_turn_radii``
+  turn radii of the loiter point, or on the line passing the entry too high for (c);
+* ``energy_management`` -> ``final_approach`` when height <= height needed from the
+  present point of the circle and a final-leg length matches the height from there (the
+  loiter is left at the point of the circle where the prediction crosses the height
+  left); or, when below the need, if no point of the next lap will meet it (or a lap has
+  passed);
+* ``final_approach`` -> ``energy_management`` (rare, after a wind or mission change) when
+  even the longest final leg leaves more than a quarter loiter circle of air path.
+
+Inside ``final_approach``: the *intercept* flies the first segment of the shortest Dubins
+path (air mass, receding horizon) to the entry of a final leg whose length is re-solved
+every step (``planner.solve_final_length``) so that the height is used up; once on the
+line (unless the matched plan is a loop back to an entry behind) the *line* phase tracks
+it (cross-track law), sets the glide slope to the flare point with symmetric brake
+(``planner.final_glide_brake``), S-turns when the brake is not enough and flies a 360
+when even S-turns would leave it far too high and there is room.
+
+Unusable navigation (``valid`` false or NaN/inf in position, velocity or heading): the
+last brake is held with wings level (turn 0), the phase does not change and
+``state.status`` says so; a flare in progress continues its brake schedule.  Commands are
+always finite and clamped: |turn| <= ``turn_rate_limit_radps``, brake within
+[0, ``brake_sym_max``] (the flare: [0, 1]).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from airdrop_gnc.guidance import planner as pl
+from airdrop_gnc.guidance.command import GuidanceCommand, PhaseChange
+from airdrop_gnc.guidance.mission import Mission
+from airdrop_gnc.guidance.params import GuidanceParams
+from airdrop_gnc.navigation.estimate import NavEstimate, WindEstimate
+
+AIRBORNE = ('homing', 'energy_management', 'final_approach')
+MIN_COURSE_SPEED_MPS = 1.0     # below this ground speed the course is not used
+MIN_SINK_FOR_GLIDE_MPS = 0.5   # below this sink rate the measured glide is not used
+S_TURN_PLANNING_ANGLE_FRACTION = 0.5   # decisions count on S-turns of half the largest angle
+DUBINS_DIRECTION_HYSTERESIS_TURN_RADII = 0.2
+RETURN_TO_LOITER_LAP_FRACTION = 0.25
+EXIT_MISS_TOLERANCE_M = 1.0    # loiter exit at a jump: predicted uncorrectable miss accepted
+EXIT_LOOKAHEAD_SAMPLES = 16    # points of the next loiter lap checked for an exit
+CAPTURE_LENGTH_TOLERANCE_TURN_RADII = 0.5   # capture the line if the entry is this far behind
+
+
+@dataclass(frozen=True)
+class GuidanceState:
+    """Everything guidance remembers between steps (diagnostics included)."""
+
+    mission: Mission
+    command: GuidanceCommand
+    phase: str = 'homing'
+    started: bool = False
+    t_last_s: float = 0.0
+    t_phase_start_s: float = 0.0
+    approach_heading_rad: float | None = None   # final-leg heading (into the wind)
+    on_final_line: bool = False
+    final_line_heading_rad: float | None = None  # latched at capture
+    final_length_m: float | None = None          # planned final-leg length [m]
+    first_turn_sign: int = 0                     # Dubins direction hysteresis
+    s_turn_sign: int = 0                         # 0: no S-turn
+    brake_trim: float = 0.0                      # final line: integral of the glide error
+    loop_left_rad: float | None = None           # a 360 on the final line in progress
+    loop_last_heading_rad: float | None = None
+    flare_start_s: float | None = None
+    flare_start_brake: float = 0.0
+    flare_heading_rad: float | None = None
+    release_cluster: bool = False
+    still_since_s: float | None = None
+    below_need_since_s: float | None = None      # energy management: below the need since
+    height_needed_m: float | None = None         # latest prediction (margin included)
+    height_excess_m: float | None = None
+    loiter_radius_m: float | None = None         # effective (widened for wind)
+    sink_est_mps: float | None = None            # adapted brakes-off sink rate
+    airspeed_est_mps: float | None = None        # adapted brakes-off airspeed
+    status: str = 'ok'
+
+
+@dataclass(frozen=True)
+class _Ctx:
+    """One step's inputs, unpacked."""
+
+    t_s: float
+    pos_ne_m: tuple[float, float]
+    height_m: float
+    heading_rad: float
+    v_down_mps: float
+    ground_speed_mps: float
+    ground_vel_ne_mps: tuple[float, float]
+    wind_ne_mps: tuple[float, float]
+    mission: Mission
+    params: GuidanceParams
+    wind_note: str = ''
+    plan_pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    plan_height_m: float = 0.0
+
+    def status(self, text: str) -> str:
+        return f'{text}; {self.wind_note}' if self.wind_note else text
+
+
+def _lead_pose(pos_ne_m, heading_rad, turn_rate_radps, airspeed_mps, wind_ne_mps, lead_s):
+    """Pose ``lead_s`` ahead at the present turn rate (arc in the air mass + drift)."""
+    n, e = pos_ne_m
+    if abs(turn_rate_radps) * lead_s < 1e-6:
+        n += airspeed_mps * lead_s * math.cos(heading_rad)
+        e += airspeed_mps * lead_s * math.sin(heading_rad)
+        psi = heading_rad
+    else:
+        psi = heading_rad + turn_rate_radps * lead_s
+        rad = airspeed_mps / turn_rate_radps
+        n += rad * (math.sin(psi) - math.sin(heading_rad))
+        e -= rad * (math.cos(psi) - math.cos(heading_rad))
+    return (n + wind_ne_mps[0] * lead_s, e + wind_ne_mps[1] * lead_s, psi)
+
+
+def guidance_init(mission: Mission, params: GuidanceParams, t0_s: float) -> GuidanceState:
+    """Guidance before its first step: homing, zero demands."""
+    del params  # nothing to precompute; kept for the uniform contract
+    cmd = GuidanceCommand(t_s=t0_s, phase='homing', turn_rate_demand_radps=0.0, brake_sym=0.0)
+    return GuidanceState(mission=mission, command=cmd, t_last_s=t0_s, t_phase_start_s=t0_s)
+
+
+# --- input checks -------------------------------------------------------------------------
+
+def _finite(a) -> bool:
+    try:
+        return bool(np.all(np.isfinite(np.asarray(a, dtype=float))))
+    except (TypeError, ValueError):
+        return False
+
+
+def _nav_usable(nav: NavEstimate | None) -> bool:
+    if nav is None or not bool(nav.valid):
+        return False
+    return (_finite(nav.position_ned_m) and _finite(nav.velocity_ned_mps)
+            and _finite(nav.heading_rad)
+            and np.shape(nav.position_ned_m) == (3,) and np.shape(nav.velocity_ned_mps) == (3,))
+
+
+def _wind_ne(wind: WindEstimate | None) -> tuple[tuple[float, float], bool]:
+    if wind is None or not bool(wind.converged) or not _finite(wind.wind_ned_mps):
+        return (0.0, 0.0), False
+    w = np.asarray(wind.wind_ned_mps, dtype=float)
+    return (float(w[0]), float(w[1])), True
+
+
+# --- small helpers ---------------------------------------------------------------------------
+
+def _enter(state: GuidanceState, phase: str, t_s: float, reason: str):
+    state = replace(state, phase=phase, t_phase_start_s=t_s, first_turn_sign=0, s_turn_sign=0,
+                    brake_trim=0.0,
+                    loop_left_rad=None, loop_last_heading_rad=None, below_need_since_s=None,
+                    on_final_line=False if phase in ('homing', 'energy_management')
+                    else state.on_final_line)
+    return state, PhaseChange(t_s=t_s, phase=phase, reason=reason)
+
+
+def _clamp(x: float, lo: float, hi: float) -> float:
+    return lo if x < lo else hi if x > hi else x
+
+
+def _command(ctx_t: float, state: GuidanceState, params: GuidanceParams, turn: float,
+             brake: float, heading: float | None, brake_cap: float) -> GuidanceCommand:
+    """Clamped, NaN-free command."""
+    lim = params.turn_rate_limit_radps
+    turn = 0.0 if not math.isfinite(turn) else _clamp(turn, -lim, lim)
+    if not math.isfinite(brake):
+        brake = state.command.brake_sym
+    brake = _clamp(brake, 0.0, brake_cap)
+    if heading is not None:
+        heading = pl.wrap_pi(heading) if math.isfinite(heading) else None
+    return GuidanceCommand(t_s=ctx_t, phase=state.phase, turn_rate_demand_radps=turn,
+                           brake_sym=brake, heading_demand_rad=heading,
+                           release_cluster=state.release_cluster)
+
+
+def _heading_turn(psi_d: float, psi: float, params: GuidanceParams, ff: float = 0.0) -> float:
+    return ff + params.heading_gain_per_s * pl.wrap_pi(psi_d - psi)
+
+
+def _flare_brake(state: GuidanceState, params: GuidanceParams, t_s: float) -> float:
+    ramp = params.flare_ramp_s
+    frac = 1.0 if ramp <= 0.0 else _clamp((t_s - state.flare_start_s) / ramp, 0.0, 1.0)
+    return state.flare_start_brake + (params.flare_brake_sym - state.flare_start_brake) * frac
+
+
+# --- the step ------------------------------------------------------------------------------
+
+def guidance_step(state: GuidanceState, nav: NavEstimate | None, wind: WindEstimate | None,
+                  mission: Mission, params: GuidanceParams, t_s: float):
+    """One guidance update at time ``t_s`` [s].  Returns (state, GuidanceCommand,
+    tuple[PhaseChange, ...])."""
+    changes: list[PhaseChange] = []
+    if not state.started:
+        state = replace(state, started=True, t_phase_start_s=t_s)
+        changes.append(PhaseChange(t_s=t_s, phase=state.phase, reason='guidance engaged'))
+
+    if not _nav_usable(nav):
+        state, cmd = _hold(state, params, t_s)
+        return replace(state, t_last_s=t_s), cmd, tuple(changes)
+
+    pos = np.asarray(nav.position_ned_m, dtype=float)
+    vel = np.asarray(nav.velocity_ned_mps, dtype=float)
+    wind_ne, wind_ok = _wind_ne(wind)
+    rates = np.asarray(nav.rates_frd_radps, dtype=float)
+    turn_rate = float(rates[2]) if rates.shape == (3,) and math.isfinite(rates[2]) else 0.0
+    pos_ne, heading = (float(pos[0]), float(pos[1])), float(nav.heading_rad)
+    brake = state.command.brake_sym
+    state = _adapt_glide(state, params, float(vel[2]), wind, wind_ok, t_s)
+    params = _adapted(params, state)
+    ctx = _Ctx(t_s=t_s, pos_ne_m=pos_ne, height_m=float(-pos[2]),
+               heading_rad=heading, v_down_mps=float(vel[2]),
+               ground_speed_mps=float(math.hypot(vel[0], vel[1])),
+               ground_vel_ne_mps=(float(vel[0]), float(vel[1])), wind_ne_mps=wind_ne,
+               mission=mission, params=params,
+               wind_note='' if wind_ok else 'wind not converged: planning in still air',
+               plan_pose=_lead_pose(pos_ne, heading, turn_rate, params.airspeed_at(brake),
+                                    wind_ne, params.turn_lag_s),
+               plan_height_m=float(-pos[2]) - params.sink_at(brake) * params.turn_lag_s)
+
+    # a new mission is flown to from here
+    if mission != state.mission:
+        old = state.mission
+        moved = (mission.target_ne_m != old.target_ne_m or mission.loiter_ne_m != old.loiter_ne_m
+                 or mission.final_approach_length_m != old.final_approach_length_m)
+        state = replace(state, mission=mission)
+        if moved and state.phase in AIRBORNE:
+            state = replace(state, approach_heading_rad=None, final_line_heading_rad=None,
+                            final_length_m=None)
+            state, ch = _enter(state, 'homing', t_s,
+                               f'new mission: target ({mission.target_ne_m[0]:.0f}, '
+                               f'{mission.target_ne_m[1]:.0f}) m')
+            changes.append(ch)
+
+    state = replace(state, approach_heading_rad=_approach_heading(state, ctx))
+
+    # touchdown, then flare (both override the phase logic)
+    state, ch = _check_landed(state, ctx)
+    if ch:
+        changes.append(ch)
+    if state.phase in AIRBORNE and ctx.height_m <= mission.flare_height_m:
+        held = (state.final_line_heading_rad if state.on_final_line else ctx.heading_rad)
+        state = replace(state, flare_start_s=t_s, flare_start_brake=state.command.brake_sym,
+                        flare_heading_rad=held, release_cluster=True)
+        state, ch = _enter(state, 'flare', t_s,
+                           f'height {ctx.height_m:.1f} m <= flare height '
+                           f'{mission.flare_height_m:.1f} m: flare, release cluster')
+        changes.append(ch)
+
+    handler = {'homing': _homing, 'energy_management': _energy_management,
+               'final_approach': _final_approach, 'flare': _flare, 'landed': _landed}
+    state, cmd, more = handler[state.phase](state, ctx)
+    changes.extend(more)
+    state = replace(state, command=cmd, t_last_s=t_s)
+    return state, cmd, tuple(changes)
+
+
+def _adapt_glide(state: GuidanceState, params: GuidanceParams, v_down_mps: float,
+                 wind: WindEstimate | None, wind_ok: bool, t_s: float) -> GuidanceState:
+    """Low-pass the brakes-off sink rate (from the vertical speed) and airspeed (from the
+    wind estimate) the vehicle actually flies, so the planner's glide follows the real
+    vehicle (first-order filter, ``glide_adapt_time_s``, within ``glide_adapt_limit``)."""
+    if not params.adapt_glide or state.phase not in AIRBORNE or not state.started:
+        return state
+    sink = params.sink_rate_mps if state.sink_est_mps is None else state.sink_est_mps
+    speed = params.airspeed_mps if state.airspeed_est_mps is None else state.airspeed_est_mps
+    dt = t_s - state.t_last_s
+    if dt <= 0.0:
+        return replace(state, sink_est_mps=sink, airspeed_est_mps=speed)
+    a = 1.0 - math.exp(-dt / params.glide_adapt_time_s)
+    b = state.command.brake_sym
+    lim = params.glide_adapt_limit
+    if math.isfinite(v_down_mps) and v_down_mps > 0.0:
+        meas = v_down_mps / (1.0 + params.sink_change_full_brake * b)
+        sink = _clamp(sink + a * (meas - sink), (1.0 - lim) * params.sink_rate_mps,
+                      (1.0 + lim) * params.sink_rate_mps)
+    if wind_ok and math.isfinite(wind.airspeed_mps) and wind.airspeed_mps > 0.0:
+        meas = wind.airspeed_mps / (1.0 + params.airspeed_change_full_brake * b)
+        speed = _clamp(speed + a * (meas - speed), (1.0 - lim) * params.airspeed_mps,
+                       (1.0 + lim) * params.airspeed_mps)
+    return replace(state, sink_est_mps=sink, airspeed_est_mps=speed)
+
+
+def _adapted(params: GuidanceParams, state: GuidanceState) -> GuidanceParams:
+    if state.sink_est_mps is None and state.airspeed_est_mps is None:
+        return params
+    return replace(params,
+                   sink_rate_mps=state.sink_est_mps or params.sink_rate_mps,
+                   airspeed_mps=state.airspeed_est_mps or params.airspeed_mps)
+
+
+def _hold(state: GuidanceState, params: GuidanceParams, t_s: float):
+    last = state.command
+    if state.phase == 'flare' and state.flare_start_s is not None:
+        brake, status = _flare_brake(state, params, t_s), 'nav invalid: flare continues'
+    elif state.phase == 'landed':
+        brake, status = 0.0, 'nav invalid: landed'
+    else:
+        brake, status = last.brake_sym, 'nav invalid: holding last brake, wings level'
+    state = replace(state, status=status)
+    cmd = _command(t_s, state, params, 0.0, brake, None, 1.0)
+    return replace(state, command=cmd), cmd
+
+
+def _approach_heading(state: GuidanceState, ctx: _Ctx) -> float:
+    """Final-leg heading: into the wind when there is some.  In calm air, while homing
+    (and more than two turn radii out), the bearing from the vehicle to the target, so
+    the vehicle homes along the extended final line; then held."""
+    if state.on_final_line and state.final_line_heading_rad is not None:
+        return state.final_line_heading_rad
+    wn, we = ctx.wind_ne_mps
+    if math.hypot(wn, we) > ctx.params.calm_wind_mps:
+        return pl.into_wind_heading(ctx.wind_ne_mps)
+    tn, te = ctx.mission.target_ne_m
+    dn, de = tn - ctx.pos_ne_m[0], te - ctx.pos_ne_m[1]
+    far = math.hypot(dn, de) > 2.0 * ctx.params.turn_radius_m
+    if state.approach_heading_rad is None or (state.phase == 'homing' and far):
+        return math.atan2(de, dn) if math.hypot(dn, de) > 1.0 else ctx.heading_rad
+    return state.approach_heading_rad
+
+
+def _check_landed(state: GuidanceState, ctx: _Ctx):
+    if state.phase == 'landed':
+        return state, None
+    p = ctx.params
+    low = state.phase == 'flare' or ctx.height_m <= ctx.mission.flare_height_m
+    still_since = state.still_since_s
+    if low and abs(ctx.v_down_mps) < p.landed_vertical_speed_mps:
+        still_since = ctx.t_s if still_since is None else still_since
+    else:
+        still_since = None
+    state = replace(state, still_since_s=still_since)
+    if ctx.height_m <= p.landed_height_m:
+        reason = f'height {ctx.height_m:.2f} m <= {p.landed_height_m:.2f} m'
+    elif still_since is not None and ctx.t_s - still_since >= p.landed_confirm_s:
+        reason = (f'vertical speed {ctx.v_down_mps:.2f} m/s below '
+                  f'{p.landed_vertical_speed_mps:.2f} m/s for {ctx.t_s - still_since:.1f} s')
+    else:
+        return state, None
+    return _enter(state, 'landed', ctx.t_s, reason)
+
+
+def _plan_needed(state: GuidanceState, ctx: _Ctx):
+    """Approach geometry and the height the nominal approach needs from here."""
+    radius = pl.loiter_radius_m(ctx.mission, ctx.params, math.hypot(*ctx.wind_ne_mps))
+    approach = pl.make_approach(ctx.mission, ctx.params, state.approach_heading_rad,
+                                ctx.wind_ne_mps, loiter_radius=radius)
+    h_need, _ = pl.height_needed_m(ctx.plan_pose, approach, approach.nominal_length_m,
+                                   ctx.wind_ne_mps, ctx.params)
+    h_need += ctx.height_m - ctx.plan_height_m   # the height the lead time takes
+    state = replace(state, height_needed_m=h_need, height_excess_m=ctx.height_m - h_need,
+                    loiter_radius_m=radius)
+    return state, approach, h_need, radius
+
+
+# --- phases --------------------------------------------------------------------------------
+
+def _homing(state: GuidanceState, ctx: _Ctx):
+    p = ctx.params
+    state, approach, h_need, radius = _plan_needed(state, ctx)
+    if ctx.height_m <= h_need:
+        state, ch = _enter(state, 'final_approach', ctx.t_s,
+                           f'height {ctx.height_m:.0f} m <= {h_need:.0f} m the approach needs: '
+                           f'no energy to burn')
+        state, cmd, more = _final_approach(state, ctx)
+        return state, cmd, (ch,) + more
+    line = _straight_in(state, ctx, approach)
+    if line is not None:
+        state = replace(state, on_final_line=True, final_line_heading_rad=approach.heading_rad,
+                        final_length_m=line)
+        state, ch = _enter(state, 'final_approach', ctx.t_s,
+                           f'on the extended final line, {line:.0f} m out, within the '
+                           f'glide-slope authority: straight-in final')
+        state, cmd, more = _final_approach(state, ctx)
+        return state, cmd, (ch,) + more
+    along = _on_line(ctx, approach)
+    passing_entry = along is not None and along <= approach.nominal_length_m
+    if passing_entry and _line_can_absorb(ctx, approach, along):
+        # homing along the extended final line and passing its entry: every metre further
+        # costs two of path to come back, so if brake and S-turns can burn the excess on
+        # the line, fly it straight in (else loiter: the excess pays for the way back)
+        state = replace(state, on_final_line=True, final_line_heading_rad=approach.heading_rad,
+                        final_length_m=along)
+        state, ch = _enter(state, 'final_approach', ctx.t_s,
+                           f'passing the final-leg entry inbound, {ctx.height_m - h_need:.0f} m '
+                           f'to burn on the line: straight-in final with S-turns')
+        state, cmd, more = _final_approach(state, ctx)
+        return state, cmd, (ch,) + more
+    cn, ce = ctx.mission.loiter_ne_m
+    dn, de = cn - ctx.pos_ne_m[0], ce - ctx.pos_ne_m[1]
+    dist = math.hypot(dn, de)
+    capture = radius + p.homing_capture_turn_radii * p.turn_radius_m
+    if dist <= capture or passing_entry:
+        where = (f'{dist:.0f} m from the loiter point (<= {capture:.0f} m)' if dist <= capture
+                 else 'passing the final-leg entry inbound, too high for the line')
+        state, ch = _enter(state, 'energy_management', ctx.t_s,
+                           f'{where}, {ctx.height_m - h_need:.0f} m to burn')
+        state, cmd, more = _energy_management(state, ctx)
+        return state, cmd, (ch,) + more
+    course = math.atan2(de, dn)
+    psi_d = pl.heading_for_course(course, p.airspeed_mps, ctx.wind_ne_mps)
+    turn = _heading_turn(psi_d, ctx.heading_rad, p)
+    state = replace(state, status=ctx.status(f'homing, {dist:.0f} m to the loiter point'))
+    return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
+
+
+def _on_line(ctx: _Ctx, approach: pl.Approach) -> float | None:
+    """Distance to the flare point if the vehicle is inbound on the final line (heading and
+    cross-track within the capture corridor, short of the flare point), else None."""
+    p = ctx.params
+    heading_err = pl.wrap_pi(ctx.heading_rad - approach.heading_rad)
+    cross = approach.cross_track_m(ctx.pos_ne_m)
+    along = approach.along_to_flare_m(ctx.pos_ne_m)
+    corridor = max(p.capture_cross_track_min_m,
+                   p.capture_cross_track_turn_radii * p.turn_radius_m)
+    if abs(heading_err) <= p.capture_heading_rad and abs(cross) <= corridor and along > 0.0:
+        return along
+    return None
+
+
+def _straight_in(state: GuidanceState, ctx: _Ctx, approach: pl.Approach) -> float | None:
+    """While homing along the extended final line (calm air: the default final heading
+    is the bearing to the target), the excess may be too small for a loiter but within
+    what the brake can absorb on the line: then fly it straight in (else the entry would
+    pass behind the vehicle and the loop back might cost more than the excess).  Returns
+    the leg length or None."""
+    p = ctx.params
+    along = _on_line(ctx, approach)
+    h_avail = ctx.height_m - ctx.mission.flare_height_m
+    if along is None or along < ctx.mission.final_approach_length_m or h_avail <= 0.0:
+        return None
+    _, glide_max = pl.final_glide_brake(along / h_avail, approach.heading_rad,
+                                        ctx.wind_ne_mps, p)
+    return along if along / h_avail >= glide_max else None
+
+
+def _exit_plan_ok(ctx: _Ctx, approach: pl.Approach) -> bool:
+    """Is there a plan from here whose final-leg length matches the height left?  The
+    needed height also rises by a jump where the short path to the entry ceases to exist;
+    leaving the loiter there would end short (or, after a loop, high): keep circling."""
+    p = ctx.params
+    sol = pl.solve_final_length(ctx.plan_pose, ctx.plan_height_m, approach, ctx.wind_ne_mps, p)
+    if sol.status == 'matched':
+        return True
+    if sol.status == 'jump':   # acceptable if the final leg can absorb the better side
+        sol = pl.resolve_jump(sol, approach, ctx.wind_ne_mps, p)
+        return pl.predicted_miss_m(sol, approach, ctx.wind_ne_mps, p) <= EXIT_MISS_TOLERANCE_M
+    return False
+
+
+def _exit_ahead(ctx: _Ctx, approach: pl.Approach, radius: float) -> bool:
+    """Will some point of the next loiter lap meet the need with the height left there?
+    (Samples the circle ahead; the height falls at the sink rate over the ground-track
+    time.)  If none will, circling on only makes it worse."""
+    p = ctx.params
+    lam = 1.0 if p.loiter_direction == 'clockwise' else -1.0
+    cn, ce = ctx.mission.loiter_ne_m
+    gamma = math.atan2(ctx.pos_ne_m[1] - ce, ctx.pos_ne_m[0] - cn)
+    step = 2.0 * math.pi / EXIT_LOOKAHEAD_SAMPLES
+    t = 0.0
+    for _ in range(EXIT_LOOKAHEAD_SAMPLES):
+        course = gamma + lam * (math.pi / 2.0 + step / 2.0)
+        gs = max(pl.ground_speed_along(p.airspeed_mps, ctx.wind_ne_mps, course),
+                 pl.MIN_GROUND_SPEED_MPS)
+        t += radius * step / gs
+        gamma += lam * step
+        course = gamma + lam * math.pi / 2.0
+        pose = (cn + radius * math.cos(gamma), ce + radius * math.sin(gamma),
+                pl.heading_for_course(course, p.airspeed_mps, ctx.wind_ne_mps))
+        h_need, _ = pl.height_needed_m(pose, approach, approach.nominal_length_m,
+                                       ctx.wind_ne_mps, p)
+        if h_need <= ctx.height_m - p.sink_rate_mps * t:
+            return True
+    return False
+
+
+def _line_can_absorb(ctx: _Ctx, approach: pl.Approach, along: float) -> bool:
+    """Can brake and S-turns burn the excess on the line from ``along`` metres out?  (Decided
+    with S-turns of half the largest angle: the straight-in has to hold on to margin.)"""
+    h_avail = ctx.height_m - ctx.mission.flare_height_m
+    if h_avail <= 0.0:
+        return True
+    un, ue = approach.unit_ne
+    w_along = un * ctx.wind_ne_mps[0] + ue * ctx.wind_ne_mps[1]
+    glide_s = pl.s_turn_glide(ctx.params, w_along, S_TURN_PLANNING_ANGLE_FRACTION
+                              * ctx.params.s_turn_max_angle_rad)
+    return along / h_avail >= glide_s * ctx.params.s_turn_trigger_ratio
+
+
+def _energy_management(state: GuidanceState, ctx: _Ctx):
+    p = ctx.params
+    state, approach, h_need, radius = _plan_needed(state, ctx)
+    below = ctx.height_m <= h_need
+    since = (state.below_need_since_s if state.below_need_since_s is not None else ctx.t_s) \
+        if below else None
+    state = replace(state, below_need_since_s=since)
+    lap_s = 2.0 * math.pi * radius / p.airspeed_mps
+    crossing = below and _exit_plan_ok(ctx, approach)
+    stuck = below and not crossing and (ctx.t_s - since >= lap_s
+                                        or not _exit_ahead(ctx, approach, radius))
+    if crossing or stuck:
+        why = ('' if crossing else
+               ': no point of the next loiter lap meets the need, approach from here')
+        state, ch = _enter(state, 'final_approach', ctx.t_s,
+                           f'height {ctx.height_m:.0f} m <= {h_need:.0f} m the approach from '
+                           f'here needs: leave the loiter{why}')
+        state, cmd, more = _final_approach(state, ctx)
+        return state, cmd, (ch,) + more
+    lam = 1.0 if p.loiter_direction == 'clockwise' else -1.0
+    cn, ce = ctx.mission.loiter_ne_m
+    rn, re_ = ctx.pos_ne_m[0] - cn, ctx.pos_ne_m[1] - ce
+    d = math.hypot(rn, re_)
+    gamma = math.atan2(re_, rn)
+    course = gamma + lam * (math.pi / 2.0 + math.atan(p.orbit_gain * (d - radius) / radius))
+    psi_d = pl.heading_for_course(course, p.airspeed_mps, ctx.wind_ne_mps)
+    ff = lam * ctx.ground_speed_mps / radius * max(0.0, 1.0 - abs(d - radius) / radius)
+    turn = _heading_turn(psi_d, ctx.heading_rad, p, ff)
+    state = replace(state, status=ctx.status(
+        f'loiter r={radius:.0f} m, {ctx.height_m - h_need:.0f} m to burn'))
+    return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
+
+
+def _choose_path(paths, prev_sign: int, tol_m: float):
+    best = paths[0]
+    if prev_sign and best.first_turn_sign != prev_sign and best.first_turn_rad > 1e-3:
+        for path in paths[1:]:
+            if path.first_turn_sign == prev_sign:
+                if path.length_m <= best.length_m + tol_m:
+                    return path
+                break
+    return best
+
+
+def _final_approach(state: GuidanceState, ctx: _Ctx):
+    p = ctx.params
+    if not state.on_final_line:
+        radius = pl.loiter_radius_m(ctx.mission, p, math.hypot(*ctx.wind_ne_mps))
+        approach = pl.make_approach(ctx.mission, p, state.approach_heading_rad, ctx.wind_ne_mps,
+                                    loiter_radius=radius)
+        sol = pl.resolve_jump(pl.solve_final_length(ctx.plan_pose, ctx.plan_height_m, approach,
+                                                    ctx.wind_ne_mps, p),
+                              approach, ctx.wind_ne_mps, p)
+        along = _on_line(ctx, approach)
+        loop_back = (sol.status == 'matched' and along is not None
+                     and sol.length_m > along + CAPTURE_LENGTH_TOLERANCE_TURN_RADII
+                     * p.turn_radius_m)
+        if along is not None and not loop_back:
+            # on the line: fly it; brake, S-turns and 360s burn what is left to burn.  (A
+            # matched plan to an entry behind, a loop back onto a longer leg, is flown
+            # instead; other plans to an entry behind would put the loop off, step after
+            # step, in a receding horizon.)
+            state = replace(state, on_final_line=True,
+                            final_line_heading_rad=approach.heading_rad,
+                            final_length_m=along)
+            return _final_line(state, ctx)
+        return _intercept(state, ctx, approach, sol)
+    return _final_line(state, ctx)
+
+
+def _intercept(state: GuidanceState, ctx: _Ctx, approach: pl.Approach, sol: pl.LegSolution):
+    """Receding-horizon Dubins path (air mass) to the entry of a final leg whose length
+    matches the height left (``sol``)."""
+    p = ctx.params
+    radius = pl.loiter_radius_m(ctx.mission, p, math.hypot(*ctx.wind_ne_mps))
+    if sol.status == 'high' and sol.residual_m > (RETURN_TO_LOITER_LAP_FRACTION
+                                                  * 2.0 * math.pi * radius):
+        state, ch = _enter(state, 'energy_management', ctx.t_s,
+                           f'too high for the approach ({sol.residual_m:.0f} m of path to '
+                           f'spare at the longest final leg): back to the loiter')
+        state, cmd, more = _energy_management(state, ctx)
+        return state, cmd, (ch,) + more
+    if sol.status == 'matched':
+        t_pre = pl.pre_final_time_s(ctx.plan_height_m, approach, sol.length_m, p)
+    else:   # aim where the entry is when the shortest path gets there
+        _, t_pre = pl.height_needed_m(ctx.plan_pose, approach, sol.length_m, ctx.wind_ne_mps, p)
+    paths = pl.entry_paths(ctx.plan_pose, approach, sol.length_m, max(0.0, t_pre),
+                           ctx.wind_ne_mps, p)
+    path = _choose_path(paths, state.first_turn_sign,
+                        DUBINS_DIRECTION_HYSTERESIS_TURN_RADII * p.turn_radius_m)
+    sign, angle = path.first_turn_sign, path.first_turn_rad
+    turn = sign * min(p.plan_turn_rate_radps, p.heading_gain_per_s * angle)
+    psi_d = ctx.plan_pose[2] + sign * angle
+    h_need = (approach.flare_height_m + approach.final_height_m(sol.length_m)
+              + p.sink_rate_mps * path.length_m / p.airspeed_mps + p.arrival_height_margin_m
+              + ctx.height_m - ctx.plan_height_m)
+    state = replace(state, final_length_m=sol.length_m,
+                    first_turn_sign=sign if angle > 1e-3 else state.first_turn_sign,
+                    height_needed_m=h_need, height_excess_m=ctx.height_m - h_need,
+                    status=ctx.status(f'intercept ({path.word}), final leg '
+                                      f'{sol.length_m:.0f} m, {sol.status}'))
+    return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
+
+
+def _loop_better(p: GuidanceParams, required: float, along_m: float, h_avail_m: float,
+                 w_along_mps: float, glide_0: float) -> bool:
+    """Would a 360 now leave a smaller predicted miss than S-turns (``s_turn_glide``)?  A
+    360 at the planned turn rate burns its duration of sink and drifts back with the wind."""
+    glide_s = pl.s_turn_glide(p, w_along_mps, S_TURN_PLANNING_ANGLE_FRACTION
+                              * p.s_turn_max_angle_rad)
+    if required >= glide_s / p.s_turn_trigger_ratio:
+        return False                           # S-turns (or the brake) can absorb it
+    miss_s_turns = (glide_s - required) * h_avail_m
+    t_loop = 2.0 * math.pi / p.plan_turn_rate_radps
+    h_after = h_avail_m - p.sink_at(p.final_brake_sym_nominal) * t_loop
+    if h_after <= 0.0:
+        return False
+    required_after = (along_m - w_along_mps * t_loop) / h_after
+    miss_loop = (max(0.0, required_after - glide_0) + max(0.0, glide_s - required_after)) \
+        * h_after
+    return miss_loop < miss_s_turns
+
+
+def _glide_trim(state: GuidanceState, ctx: _Ctx, required: float, brake_ff: float,
+                line_heading: float) -> float:
+    """Integral of (measured ground glide along the line - required glide): the brake the
+    feedforward (wind estimate + brake model) misses.  Frozen while the sum saturates."""
+    p = ctx.params
+    trim = state.brake_trim
+    dt = ctx.t_s - state.t_last_s
+    if required <= 0.0 or ctx.v_down_mps < MIN_SINK_FOR_GLIDE_MPS or dt <= 0.0:
+        return trim
+    un, ue = math.cos(line_heading), math.sin(line_heading)
+    glide_now = (un * ctx.ground_vel_ne_mps[0] + ue * ctx.ground_vel_ne_mps[1]) / ctx.v_down_mps
+    err = glide_now - required          # > 0: flatter than needed, more brake
+    total = brake_ff + trim
+    if (err > 0.0 and total >= p.brake_sym_max) or (err < 0.0 and total <= 0.0):
+        return trim
+    return _clamp(trim + p.glide_trim_gain * err * dt, -p.brake_sym_max, p.brake_sym_max)
+
+
+def _final_line(state: GuidanceState, ctx: _Ctx):
+    """Track the final line into the wind; symmetric brake sets the glide slope to the
+    flare point; S-turns when even ``brake_sym_max`` leaves the vehicle far too high, a
+    360 turn when even the widest S-turns would (and there is room)."""
+    p = ctx.params
+    line_heading = state.final_line_heading_rad
+    if state.loop_left_rad is not None:     # a 360 in progress
+        left = state.loop_left_rad - abs(pl.wrap_pi(ctx.heading_rad - state.loop_last_heading_rad))
+        if left > p.capture_heading_rad:
+            state = replace(state, loop_left_rad=left, loop_last_heading_rad=ctx.heading_rad,
+                            status=ctx.status(f'final line, 360 turn to burn height, '
+                                              f'{math.degrees(left):.0f} deg to go'))
+            return state, _command(ctx.t_s, state, p, p.plan_turn_rate_radps,
+                                   p.final_brake_sym_nominal, None, p.brake_sym_max), ()
+        state = replace(state, loop_left_rad=None, loop_last_heading_rad=None)
+    brake_now = state.command.brake_sym
+    approach = pl.make_approach(ctx.mission, p, line_heading, ctx.wind_ne_mps,
+                                brake_final=brake_now)
+    along = approach.along_to_flare_m(ctx.pos_ne_m)
+    cross = approach.cross_track_m(ctx.pos_ne_m)
+    h_avail = ctx.height_m - ctx.mission.flare_height_m
+    r = p.turn_radius_m
+    if along <= 0.0 or h_avail <= 0.0:
+        required, brake, glide_max = 0.0, p.brake_sym_max, 0.0
+    else:
+        required = along / h_avail
+        brake, glide_max = pl.final_glide_brake(required, line_heading, ctx.wind_ne_mps, p)
+    w_along = (math.cos(line_heading) * ctx.wind_ne_mps[0]
+               + math.sin(line_heading) * ctx.wind_ne_mps[1])
+    if required > 0.0 and along > p.loop_min_distance_turn_radii * r and \
+            _loop_better(p, required, along, h_avail, w_along, glide_0=pl.ground_speed_along(
+                p.airspeed_mps, ctx.wind_ne_mps, line_heading) / p.sink_rate_mps):
+        # even the widest S-turns leave it far too high: a 360 (drifting back downwind)
+        state = replace(state, loop_left_rad=2.0 * math.pi, loop_last_heading_rad=ctx.heading_rad,
+                        s_turn_sign=0,
+                        status=ctx.status(f'final line, glide {required:.2f} needed: 360 turn'))
+        return state, _command(ctx.t_s, state, p, p.plan_turn_rate_radps,
+                               p.final_brake_sym_nominal, None, p.brake_sym_max), ()
+    s_sign = state.s_turn_sign
+    # S-turns (when the brake is not enough) aim to burn the excess down to the nominal
+    # slope at ``d_cut`` from the flare point; the last stretch is flown on the line
+    d_cut = p.s_turn_min_distance_turn_radii * r
+    glide_nom = (pl.ground_speed_along(p.airspeed_at(p.final_brake_sym_nominal),
+                                       ctx.wind_ne_mps, line_heading)
+                 / p.sink_at(p.final_brake_sym_nominal))
+    h_s = h_avail - d_cut / glide_nom if glide_nom > 0.0 else 0.0
+    required_s = (along - d_cut) / h_s if along > d_cut and h_s > 0.0 else float('inf')
+    far_too_high = required > 0.0 and along > d_cut and (
+        glide_max > p.s_turn_trigger_ratio * required or (s_sign != 0 and glide_max > required))
+    # S-turns done but on a leg back toward the line: finish the leg across the line
+    finishing = s_sign != 0 and not far_too_high and s_sign * cross < 0.0
+    if far_too_high or finishing:
+        b_max = p.brake_sym_max
+        alpha = pl.s_turn_angle_rad(p, min(required_s, glide_max), w_along)
+        s_sign = s_sign or 1
+        # reverse where the turn will end the leg at the corridor's half-width
+        if far_too_high and s_sign * cross >= (p.s_turn_half_width_turn_radii * r
+                                               - r * (1.0 - math.cos(alpha))):
+            s_sign = -s_sign
+        psi_d, brake = line_heading + s_sign * alpha, b_max
+        turn = _heading_turn(psi_d, ctx.heading_rad, p)
+        status = (f'final line, S-turns {math.degrees(alpha):.0f} deg' if far_too_high
+                  else 'final line, last S-turn leg back to the line')
+    else:
+        s_sign = 0
+        trim = _glide_trim(state, ctx, required, brake, line_heading)
+        brake = _clamp(brake + trim, 0.0, p.brake_sym_max)
+        state = replace(state, brake_trim=trim)
+        lookahead = p.line_lookahead_turn_radii * r
+        course = line_heading - math.atan(cross / lookahead)
+        psi_d = pl.heading_for_course(course, p.airspeed_at(brake), ctx.wind_ne_mps)
+        status = f'final line, glide {required:.2f} needed, brake {brake:.2f}'
+        if p.line_course_feedback and ctx.ground_speed_mps > MIN_COURSE_SPEED_MPS:
+            # steer the measured ground track onto the course: no cross-track bias from
+            # an error of the wind estimate
+            course_now = math.atan2(ctx.ground_vel_ne_mps[1], ctx.ground_vel_ne_mps[0])
+            turn = p.heading_gain_per_s * pl.wrap_pi(course - course_now)
+        else:
+            turn = _heading_turn(psi_d, ctx.heading_rad, p)
+    glide_0 = pl.ground_speed_along(p.airspeed_mps, ctx.wind_ne_mps, line_heading) / p.sink_rate_mps
+    h_need = ctx.mission.flare_height_m + (max(along, 0.0) / glide_0 if glide_0 > 0 else 0.0)
+    state = replace(state, s_turn_sign=s_sign, final_length_m=max(along, 0.0),
+                    height_needed_m=h_need, height_excess_m=ctx.height_m - h_need,
+                    status=ctx.status(status))
+    return state, _command(ctx.t_s, state, p, turn, brake, psi_d, p.brake_sym_max), ()
+
+
+def _flare(state: GuidanceState, ctx: _Ctx):
+    p = ctx.params
+    state = replace(state, status=ctx.status('flare'))
+    brake = _flare_brake(state, p, ctx.t_s)
+    return state, _command(ctx.t_s, state, p, 0.0, brake, state.flare_heading_rad, 1.0), ()
+
+
+def _landed(state: GuidanceState, ctx: _Ctx):
+    state = replace(state, status='landed')
+    return state, _command(ctx.t_s, state, ctx.params, 0.0, 0.0, None, 1.0), ()

@@ -1,0 +1,157 @@
+"""What guidance knows about the vehicle, and its gains: one frozen dataclass.
+
+The planner's vehicle model is deliberately small (it is what the lead tunes against the
+9-DoF model):
+
+* steady glide at ``airspeed_mps`` [m/s] and ``sink_rate_mps`` [m/s] with brakes off,
+  so the still-air glide ratio is airspeed / sink;
+* symmetric brake ``b`` (fraction of the stroke) changes both linearly:
+  ``airspeed(b) = airspeed_mps * (1 + airspeed_change_full_brake * b)`` and
+  ``sink(b) = sink_rate_mps * (1 + sink_change_full_brake * b)``;
+* turns at a constant rate, ``plan_turn_fraction`` of the smaller of the vehicle's
+  ``max_turn_rate_radps`` and the command limit ``turn_rate_limit_radps``, so a planned
+  turn is a circle of radius ``airspeed / rate`` in the air mass;
+* the turn rate follows the demand with a first-order lag ``turn_lag_s``: plans start
+  from the pose predicted that far ahead at the present turn rate (lead compensation);
+* the brake actuator is a first-order lag ``brake_lag_s`` (used only to predict the
+  ground distance covered during the flare);
+* with ``adapt_glide`` the brakes-off sink rate and airspeed are low-pass filtered from
+  the measured vertical speed and the wind estimator's airspeed (corrected to brakes off
+  with the brake model), so the plans follow the glide actually flown.
+
+Lengths that scale with the vehicle (capture corridors, look-ahead, S-turn width) are
+given in planned turn radii, so one set of gains serves a 1 t cargo canopy and a 2 kg one.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from airdrop_sim.params_io import ParameterError, spec
+
+
+def _f(default, **kw):
+    return field(default=default, metadata=spec(**kw))
+
+
+@dataclass(frozen=True)
+class GuidanceParams:
+    """Vehicle figures and gains of the guidance (defaults: a GPDAS-class cargo canopy)."""
+
+    # --- vehicle figures the planner uses ---------------------------------------------
+    airspeed_mps: float = _f(15.7, gt=0.0, doc='nominal airspeed, brakes off [m/s]')
+    sink_rate_mps: float = _f(3.74, gt=0.0, doc='nominal sink rate, brakes off [m/s]')
+    max_turn_rate_radps: float = _f(0.12, gt=0.0, doc='turn rate the vehicle can fly [rad/s]')
+    turn_rate_limit_radps: float = _f(0.12, gt=0.0, doc='clamp on the turn-rate demand [rad/s]')
+    airspeed_change_full_brake: float = _f(
+        -0.30, gt=-0.9, le=0.5, doc='fractional airspeed change at full symmetric brake')
+    sink_change_full_brake: float = _f(
+        0.10, gt=-0.9, le=3.0, doc='fractional sink-rate change at full symmetric brake')
+    brake_lag_s: float = _f(0.5, ge=0.0, doc='brake actuator time constant the flare '
+                                             'prediction assumes [s]')
+    turn_lag_s: float = _f(1.5, ge=0.0, doc='time constant of the turn-rate response to the '
+                                            'demand (controller + canopy) [s]; plans start '
+                                            'from the pose this far ahead')
+
+    adapt_glide: bool = _f(True, doc='follow the sink rate and airspeed actually flown')
+    glide_adapt_time_s: float = _f(20.0, gt=0.0, doc='time constant of that adaptation [s]')
+    glide_adapt_limit: float = _f(0.3, ge=0.0, lt=1.0,
+                                  doc='adapted figures stay within this fraction of nominal')
+
+    # --- planning ----------------------------------------------------------------------
+    plan_turn_fraction: float = _f(0.8, gt=0.0, le=1.0,
+                                   doc='planned turns use this fraction of the turn-rate limit')
+    loiter_turn_fraction: float = _f(0.7, gt=0.0, le=1.0,
+                                     doc='the loiter circle is widened until tracking it on '
+                                         'the ground needs at most this fraction of the limit')
+    loiter_direction: str = _f('clockwise', choices=('clockwise', 'counterclockwise'))
+    arrival_height_margin_m: float = _f(
+        6.0, ge=0.0, doc='plan to reach the final leg this much higher than needed [m]')
+    calm_wind_mps: float = _f(
+        1.0, ge=0.0, doc='below this wind speed the final-leg heading is not re-aimed')
+    final_leg_min_fraction: float = _f(
+        0.25, gt=0.0, le=1.0, doc='shortest final leg when low, fraction of the mission length')
+    final_leg_max_factor: float = _f(
+        3.0, ge=1.0, doc='longest final leg when high, multiple of the planned length '
+                         '(the mission length, or longer to clear the loiter circle)')
+    entry_clearance_turn_radii: float = _f(
+        2.0, ge=0.0, doc='the final-leg entry is kept this far from the loiter circle '
+                         '(the leg is lengthened)')
+    homing_capture_turn_radii: float = _f(
+        1.0, ge=0.0, doc='homing ends this many turn radii outside the loiter circle')
+
+    # --- final approach ------------------------------------------------------------------
+    brake_sym_max: float = _f(0.5, ge=0.0, le=1.0,
+                              doc='symmetric-brake authority for glide-slope control')
+    final_brake_sym_nominal: float = _f(
+        0.2, ge=0.0, le=1.0, doc='brake the final leg is planned with (authority both ways)')
+    capture_heading_rad: float = _f(0.35, gt=0.0, le=math.pi,
+                                    doc='heading error within which the final line is captured')
+    capture_cross_track_turn_radii: float = _f(0.3, gt=0.0)
+    capture_cross_track_min_m: float = _f(5.0, ge=0.0)
+    line_lookahead_turn_radii: float = _f(1.0, gt=0.0,
+                                          doc='cross-track law: course offset atan(e / d)')
+    line_course_feedback: bool = _f(True, doc='on the final line steer the measured ground '
+                                              'course (else the heading from the wind '
+                                              'estimate)')
+    glide_trim_gain: float = _f(0.05, ge=0.0, doc='final line: brake per (glide error x s), '
+                                                  'integral on the measured ground glide')
+    s_turn_trigger_ratio: float = _f(
+        1.1, ge=1.0, doc='S-turns when the glide at brake_sym_max still overshoots by this')
+    s_turn_max_angle_rad: float = _f(1.4, gt=0.0, lt=math.pi / 2,
+                                     doc='largest S-turn heading offset from the line')
+    s_turn_half_width_turn_radii: float = _f(1.0, gt=0.0,
+                                             doc='S-turns reverse at this cross-track offset')
+    s_turn_min_distance_turn_radii: float = _f(
+        1.0, ge=0.0, doc='no S-turn closer than this to the flare point')
+    loop_min_distance_turn_radii: float = _f(
+        2.0, ge=0.0, doc='no 360 turn on the final closer than this to the flare point')
+
+    # --- flare and touchdown ----------------------------------------------------------------
+    flare_brake_sym: float = _f(1.0, ge=0.0, le=1.0)
+    flare_ramp_s: float = _f(0.5, ge=0.0, doc='time to ramp from the current brake to '
+                                              'flare_brake_sym [s]; then held')
+    landed_height_m: float = _f(0.5, ge=0.0)
+    landed_vertical_speed_mps: float = _f(0.3, gt=0.0)
+    landed_confirm_s: float = _f(1.0, ge=0.0, doc='vertical speed ~0 for this long, '
+                                                  'below flare height')
+
+    # --- gains -----------------------------------------------------------------------------
+    heading_gain_per_s: float = _f(0.3, gt=0.0, doc='turn rate per heading error [1/s]')
+    orbit_gain: float = _f(2.0, gt=0.0, doc='loiter vector field: course offset '
+                                            'atan(k (d - R) / R)')
+
+    def __post_init__(self):
+        if self.final_brake_sym_nominal > self.brake_sym_max:
+            raise ParameterError('final_brake_sym_nominal',
+                                 f'must be <= brake_sym_max ({self.brake_sym_max}), '
+                                 f'got {self.final_brake_sym_nominal}')
+
+    # --- the planner's vehicle model -----------------------------------------------------
+    def airspeed_at(self, brake_sym: float) -> float:
+        """Airspeed [m/s] at symmetric brake ``brake_sym``."""
+        return self.airspeed_mps * (1.0 + self.airspeed_change_full_brake * brake_sym)
+
+    def sink_at(self, brake_sym: float) -> float:
+        """Sink rate [m/s] at symmetric brake ``brake_sym``."""
+        return self.sink_rate_mps * (1.0 + self.sink_change_full_brake * brake_sym)
+
+    @property
+    def glide_ratio(self) -> float:
+        """Still-air glide ratio, brakes off."""
+        return self.airspeed_mps / self.sink_rate_mps
+
+    @property
+    def turn_rate_cap_radps(self) -> float:
+        """The smaller of what the vehicle can fly and what the command may ask [rad/s]."""
+        return min(self.max_turn_rate_radps, self.turn_rate_limit_radps)
+
+    @property
+    def plan_turn_rate_radps(self) -> float:
+        return self.plan_turn_fraction * self.turn_rate_cap_radps
+
+    @property
+    def turn_radius_m(self) -> float:
+        """Radius of a planned turn in the air mass, brakes off [m]."""
+        return self.airspeed_mps / self.plan_turn_rate_radps
