@@ -9,6 +9,7 @@ CONSOLE_SCRIPTS = [
     'airdrop-modes = airdrop_sim.cli.modes:main',
     'airdrop-bench = airdrop_sim.cli.bench:main',
     'airdrop-glide = airdrop_sim.cli.glide:main',
+    'airdrop-sim = airdrop_sim.cli.sim:main',
 ]
 
 # YAML folders: (source folder, share/<pkg> subfolder).

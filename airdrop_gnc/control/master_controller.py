@@ -188,6 +188,7 @@ class MasterState:
     allocation: AllocationState = AllocationState()
     last_line_pull: LinePullCommand | None = None
     last_brake_sym: float = 0.0
+    yaw_rate_filtered_radps: float | None = None
     release_requested: bool = False
     nav_fault: bool = False
     clipping: bool = False
@@ -344,6 +345,19 @@ def _apply_ground(state: MasterState, cmd: GroundCommand, t: float,
                     override_until_s=None, override_seq=None), text)
 
 
+def _filtered_yaw_rate(previous, measured, dt, time_constant_s):
+    """First-order low-pass of the measured yaw rate, updated at every call.
+
+    The IMU rides in the payload, which twists against the canopy on its riser spring
+    (the payload_yaw mode, ~2 s period): unfiltered, the turn loop chases that twist.
+    """
+    if measured is None:
+        return previous
+    if previous is None or time_constant_s <= 0.0:
+        return measured
+    return previous + (measured - previous) * dt / (time_constant_s + dt)
+
+
 def master_step(state: MasterState, t_s: float, guidance_cmd: GuidanceCommand | None,
                 nav: NavEstimate | None, ground_cmds: tuple[GroundCommand, ...],
                 params: MasterParams, dt: float) -> tuple[MasterState, MasterOutput]:
@@ -374,7 +388,9 @@ def master_step(state: MasterState, t_s: float, guidance_cmd: GuidanceCommand | 
         raise ValueError(f'{owner}: t_s {t!r} with dt {dt!r} overlaps the previous call '
                          f'at t_s {state.t_last_s!r}')
     events: list[str] = []
-    state = replace(state, t_last_s=t)
+    state = replace(state, t_last_s=t, yaw_rate_filtered_radps=_filtered_yaw_rate(
+        state.yaw_rate_filtered_radps, _measured_yaw_rate(nav), dt,
+        params.turn.measurement_filter_s))
 
     # 1. Expired manual turn.
     if (state.override == 'manual_turn' and state.override_until_s is not None
@@ -479,6 +495,8 @@ def master_step(state: MasterState, t_s: float, guidance_cmd: GuidanceCommand | 
         state = replace(state, last_brake_sym=brake)
 
     measured = _measured_yaw_rate(nav)
+    if measured is not None and state.yaw_rate_filtered_radps is not None:
+        measured = state.yaw_rate_filtered_radps
     if measured is None and not state.nav_fault:
         events.append('navigation yaw rate unavailable: turn control feed-forward only')
     elif measured is not None and state.nav_fault:

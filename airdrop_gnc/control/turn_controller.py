@@ -91,6 +91,8 @@ class TurnControllerParams:
     delta_a_max: float = _f(1.0, gt=0.0, le=1.0, doc='asymmetric brake limit, fraction')
     turn_rate_limit_radps: float = _f(0.14, gt=0.0, le=5.0, doc='demand limit')
     heading_gain_per_s: float = _f(0.3, gt=0.0, le=10.0, doc='heading hold gain')
+    measurement_filter_s: float = _f(1.0, ge=0.0, le=10.0,
+                                     doc='low-pass time constant on the measured yaw rate')
 
     def __post_init__(self) -> None:
         validate(self)

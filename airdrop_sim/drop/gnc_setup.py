@@ -1,0 +1,67 @@
+"""GNC parameters for a drop: the vehicle figures measured on the model, the mission."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+from airdrop_gnc.control.allocation import AllocationParams
+from airdrop_gnc.control.master_controller import MasterParams
+from airdrop_gnc.control.turn_controller import TurnControllerParams
+from airdrop_gnc.guidance.mission import Mission
+from airdrop_gnc.guidance.params import GuidanceParams
+from airdrop_gnc.navigation.ekf import NavParams
+from airdrop_gnc.navigation.wind import WindParams as WindEstimatorParams
+from airdrop_sim.drop.vehicle import VehicleFigures
+from airdrop_sim.hardware.steering import SteeringParams
+from airdrop_sim.scenario import Scenario
+
+DELTA_A_MAX = 0.6        # asymmetric brake guidance may use, fraction of the stroke
+
+
+@dataclass(frozen=True)
+class GncConfig:
+    mission: Mission
+    guidance: GuidanceParams
+    master: MasterParams
+    nav: NavParams
+    wind: WindEstimatorParams
+    steering: SteeringParams
+
+
+def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
+               steering: SteeringParams | None = None) -> GncConfig:
+    steering = steering or SteeringParams()
+    turn_limit = vehicle.max_turn_rate_radps
+    radius = vehicle.horizontal_speed_mps / turn_limit
+    guidance = GuidanceParams(
+        airspeed_mps=vehicle.horizontal_speed_mps, sink_rate_mps=vehicle.sink_rate_mps,
+        max_turn_rate_radps=turn_limit, turn_rate_limit_radps=turn_limit,
+        airspeed_change_full_brake=vehicle.braked_airspeed_factor - 1.0,
+        sink_change_full_brake=vehicle.braked_sink_factor - 1.0,
+        # the canopy's own turn lag plus the winches' travel (0.4 m/s over the stroke)
+        turn_lag_s=vehicle.turn_time_constant_s + 1.0)
+    turn = TurnControllerParams(turn_rate_per_delta_a_radps=vehicle.turn_rate_per_delta_a_radps,
+                                yaw_time_constant_s=vehicle.turn_time_constant_s,
+                                delta_a_max=DELTA_A_MAX, turn_rate_limit_radps=turn_limit)
+    allocation = AllocationParams(full_stroke_m=steering.winch.full_stroke_m,
+                                  max_line_rate_mps=steering.winch.max_line_rate_mps)
+    master = MasterParams(nominal_airspeed_mps=vehicle.horizontal_speed_mps, turn=turn,
+                          allocation=allocation)
+    mission = Mission(target_ne_m=tuple(scenario.target_ne_m),
+                      loiter_ne_m=tuple(scenario.target_ne_m),
+                      loiter_radius_m=math.ceil(1.3 * radius),
+                      expected_glide_ratio=min(10.0, vehicle.glide_ratio),
+                      final_approach_length_m=max(100.0, math.ceil(2.0 * radius)),
+                      flare_height_m=max(3.0, min(10.0, 2.0 * vehicle.sink_rate_mps)))
+    nav = NavParams(ground_altitude_msl_m=scenario.drop_zone.ground_altitude_m,
+                    earth_field_ned_t=tuple(scenario.sensors.magnetometer.earth_field_ned_t))
+    wind = WindEstimatorParams(initial_airspeed_mps=vehicle.airspeed_mps)
+    return GncConfig(mission, guidance, master, nav, wind, steering)
+
+
+def with_target(config: GncConfig, target_ne_m) -> GncConfig:
+    mission = dataclasses.replace(config.mission, target_ne_m=tuple(target_ne_m),
+                                  loiter_ne_m=tuple(target_ne_m))
+    return dataclasses.replace(config, mission=mission)

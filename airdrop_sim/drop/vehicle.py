@@ -1,0 +1,59 @@
+"""Vehicle figures the guidance plans with, measured on the 9-DoF model itself."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from airdrop_sim.analysis.trim import trim_glide
+from airdrop_sim.model import state as st
+from airdrop_sim.model.simulate import Plant, simulate
+
+
+@dataclass(frozen=True)
+class VehicleFigures:
+    """Steady-glide and turn performance at one altitude (still air)."""
+
+    altitude_m: float
+    airspeed_mps: float
+    horizontal_speed_mps: float
+    sink_rate_mps: float
+    glide_ratio: float
+    turn_rate_per_delta_a_radps: float     # small-deflection slope, right brake positive
+    max_turn_rate_radps: float             # at the largest asymmetric brake guidance may use
+    braked_airspeed_factor: float          # horizontal speed at full symmetric brake / unbraked
+    braked_sink_factor: float
+    turn_time_constant_s: float            # track rate reaches 63 % of steady after a step
+
+
+def _turn_response(plant: Plant, x0, brake_right: float) -> tuple[float, float]:
+    """(steady track rate [rad/s], 63 % rise time [s]) after a right-brake step."""
+    traj = simulate(plant, x0, 40.0, controls=(0.0, brake_right), record_every=5,
+                    stop_at_touchdown=False)
+    v = traj.x[:, st.JOINT_VELOCITY_NED]
+    track = np.unwrap(np.arctan2(v[:, 1], v[:, 0]))
+    tail = traj.t_s > 25.0
+    steady = float(np.polyfit(traj.t_s[tail], track[tail], 1)[0])
+    rate = np.gradient(track, traj.t_s)
+    rise = float(traj.t_s[np.argmax(rate >= 0.63 * steady)])
+    return steady, rise
+
+
+def vehicle_figures(plant: Plant, altitude_m: float, delta_a_max: float = 0.6) -> VehicleFigures:
+    trim = trim_glide(plant, altitude_m)
+    braked = trim_glide(plant, altitude_m, 1.0)
+    x0 = trim.state.copy()
+    x0[st.JOINT_POSITION_NED_AT + 2] = -altitude_m - 1000.0    # room to turn, same density
+    small, rise = _turn_response(plant, x0, 0.1)
+    turn_max, _ = _turn_response(plant, x0, delta_a_max)
+    slope = small / 0.1
+    return VehicleFigures(altitude_m, trim.airspeed_mps, trim.horizontal_speed_mps,
+                          trim.descent_speed_mps, trim.glide_ratio, slope, turn_max,
+                          braked.horizontal_speed_mps / trim.horizontal_speed_mps,
+                          braked.descent_speed_mps / trim.descent_speed_mps, rise)
+
+
+def turn_radius_m(figures: VehicleFigures) -> float:
+    return figures.horizontal_speed_mps / max(figures.max_turn_rate_radps, 1e-6)
