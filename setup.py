@@ -10,6 +10,7 @@ CONSOLE_SCRIPTS = [
     'airdrop-bench = airdrop_sim.cli.bench:main',
     'airdrop-glide = airdrop_sim.cli.glide:main',
     'airdrop-sim = airdrop_sim.cli.sim:main',
+    'airdrop-batch = airdrop_sim.cli.batch:main',
 ]
 
 # YAML folders: (source folder, share/<pkg> subfolder).

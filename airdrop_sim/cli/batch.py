@@ -1,0 +1,79 @@
+"""airdrop-batch: many seeded drops of one preset and scenario; accuracy statistics."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+from airdrop_sim.cli.common import print_json, run
+from airdrop_sim.model.presets import DEFAULT_PRESET, load_params
+from airdrop_sim.scenario import load_scenario
+
+
+def seed_range(text: str) -> list[int]:
+    """'0-19' or '3,5,8' -> seeds."""
+    try:
+        if '-' in text:
+            lo, hi = (int(v) for v in text.split('-', 1))
+            seeds = list(range(lo, hi + 1))
+        else:
+            seeds = [int(v) for v in text.split(',') if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'expected seeds like 0-19 or 1,4,7, got {text!r}')
+    if not seeds or min(seeds) < 0:
+        raise argparse.ArgumentTypeError(f'seeds must be non-negative, got {text!r}')
+    return seeds
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog='airdrop-batch',
+        description='Fly one preset and scenario for many seeds (turbulence and sensor '
+                    'noise) and report the landing accuracy (median, p95, worst) and '
+                    'navigation errors.')
+    ap.add_argument('--preset', default=DEFAULT_PRESET)
+    ap.add_argument('--scenario', default='turbulent')
+    ap.add_argument('--seeds', type=seed_range, default=list(range(20)),
+                    help='seeds, e.g. 0-19 (default) or 1,4,7')
+    ap.add_argument('--json', action='store_true')
+    return ap
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+
+    def body():
+        from airdrop_sim.drop.run import run_drop
+        from airdrop_sim.drop.stats import accuracy, navigation_errors
+        params = load_params(args.preset)
+        scenario = load_scenario(args.scenario)
+        drops = []
+        for seed in args.seeds:
+            r = run_drop(params, scenario, seed)
+            nav = navigation_errors(r.record)
+            drops.append({'seed': seed, **r.summary, 'navigation': nav})
+            if not args.json:
+                print(f'seed {seed:3d}: miss {r.summary["miss_m"]:6.1f} m, nav horizontal rms '
+                      f'{nav["horizontal_rms_m"]:.2f} m, wall {r.summary["wall_s"]:.1f} s',
+                      file=sys.stderr)
+        acc = accuracy([d['miss_m'] for d in drops])
+        nav_keys = drops[0]['navigation'].keys()
+        nav_mean = {k: float(np.mean([d['navigation'][k] for d in drops])) for k in nav_keys}
+        wall = float(np.mean([d['wall_s'] for d in drops]))
+        out = {'preset': params.name, 'scenario': scenario.name, 'accuracy': acc,
+               'navigation_mean': nav_mean, 'wall_s_per_drop': wall, 'drops': drops}
+        if args.json:
+            print_json(out)
+        else:
+            print(f'{params.name} in {scenario.name}, {acc["drops"]} drops: median '
+                  f'{acc["median_m"]:.1f} m, p95 {acc["p95_m"]:.1f} m, worst '
+                  f'{acc["worst_m"]:.1f} m; nav horizontal rms '
+                  f'{nav_mean["horizontal_rms_m"]:.2f} m, heading rms '
+                  f'{nav_mean["heading_rms_deg"]:.2f} deg; {wall:.1f} s wall per drop')
+    return run(body)
+
+
+if __name__ == '__main__':
+    sys.exit(main())
