@@ -10,6 +10,7 @@ lines; their positions are the brake inputs of the next RK4 step.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -77,6 +78,7 @@ class DropResult:
     events: tuple
     phases: tuple
     config: GncConfig
+    nav_counters: dict          # samples fused / gated / refused per sensor
 
 
 def _heading_diff_deg(a_rad: float, b_rad: float) -> float:
@@ -193,7 +195,8 @@ def run_drop(params: ModelParams, scenario: Scenario, seed: int = 0, *,
     plant.kernel.rhs_into(x, brakes, plant.env(touchdown, x, wind), p, xdot, aux)
     truth = payload_truth(p, touchdown, x, xdot)
     summary = _summary(scenario, truth, rec, phases, touchdown, time.perf_counter() - wall0)
-    return DropResult(summary, rec.arrays(), tuple(events), tuple(phases), cfg)
+    counters = dataclasses.asdict(nav_state.counters) if nav_state is not None else {}
+    return DropResult(summary, rec.arrays(), tuple(events), tuple(phases), cfg, counters)
 
 
 def _record(rec, t, truth, nav_est, wind_est, env, brakes, setpoints, s_out, cmd):
