@@ -95,7 +95,7 @@ def run_drop(params: ModelParams, scenario: Scenario, seed: int = 0, *,
     trim = release_trim(plant, scenario)
     vehicle = vehicle_figures(plant, scenario.drop_zone.ground_altitude_m
                               + 0.5 * scenario.release.height_m)
-    cfg = gnc_config(scenario, vehicle)
+    cfg = gnc_config(scenario, vehicle, params.steering)
     wind = build_wind(scenario, trim.airspeed_mps, seed)
     x = release_state(plant, scenario, trim)
     x[st.JOINT_VELOCITY_NED] += wind.velocity_ned(0.0, x[st.JOINT_POSITION_NED])

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from airdrop_sim.hardware.steering import SteeringParams
 from airdrop_sim.params_io import ParameterError, spec
 
 
@@ -125,6 +126,8 @@ class ModelParams:
     joint: Joint = _f()
     integration: Integration = _f()
     gravity_mps2: float = field(default=9.80665, metadata=spec(gt=0.0))
+    steering: SteeringParams = field(default_factory=SteeringParams, metadata=spec(
+        doc='steering winches and drive boxes (default: the CIMSA P1 1.30 m stroke)'))
 
     @property
     def total_mass_kg(self) -> float:

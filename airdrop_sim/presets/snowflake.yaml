@@ -53,3 +53,21 @@ joint:
   damping_nms_per_rad: [0.0, 0.0, 0.03]
 integration:
   step_s: 0.01
+steering:
+  # Servo-class winches on the published 0.13 m maximum brake stroke (the table's
+  # delta_s,max); a line rate of 0.3 m/s pulls the full stroke in ~0.4 s.  Assumed figures.
+  winch:
+    full_stroke_m: 0.13
+    capstan_radius_m: 0.01
+    gear_ratio: 20.0
+    motor_stall_torque_nm: 0.05
+    motor_no_load_speed_rad_s: 700.0
+    motor_time_constant_s: 0.05
+    max_line_rate_mps: 0.3
+    backlash_m: 0.001
+    pot_noise_sigma_m: 0.0001
+  drive:
+    full_stroke_m: 0.13
+    kp_per_m: 100.0
+    ki_per_m_s: 80.0
+    deadband_m: 0.0005
