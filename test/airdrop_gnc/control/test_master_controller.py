@@ -8,12 +8,15 @@ from airdrop_gnc.control.allocation import LinePullCommand, pull_fractions
 from airdrop_gnc.control.ground_command import GroundCommand
 from airdrop_gnc.control.master_controller import (MasterParams, check_mission, master_init,
                                                    master_step)
+from airdrop_gnc.control.turn_controller import TurnControllerParams
 from airdrop_gnc.guidance.command import GuidanceCommand
 from airdrop_gnc.guidance.mission import Mission
 from airdrop_gnc.navigation.estimate import NavEstimate
 from airdrop_sim.params_io import ParameterError
 
-PARAMS = MasterParams()
+# The unit plant has no payload twist, so the yaw-rate low-pass is off here; the filter
+# has its own test below.
+PARAMS = MasterParams(turn=TurnControllerParams(measurement_filter_s=0.0))
 STROKE = PARAMS.allocation.full_stroke_m
 
 
@@ -303,3 +306,21 @@ def test_master_params_are_validated():
         MasterParams(control_rate_hz=0.0)
     with pytest.raises(ParameterError, match='abort_brake_sym'):
         MasterParams(abort_brake_sym=1.2)
+
+
+def test_yaw_rate_low_pass_rejects_a_riser_twist_oscillation():
+    """A 2 s yaw oscillation of the payload (riser twist) on top of a steady 0.05 rad/s
+    turn: with the 1 s low-pass the asymmetric brake swings far less than without."""
+    from airdrop_gnc.control.master_controller import _filtered_yaw_rate
+    swings = {}
+    for tau in (0.0, 1.0):
+        f, values = None, []
+        for k in range(2000):
+            t = k * 0.01
+            measured = 0.05 + 0.05 * math.sin(2 * math.pi * t / 2.0)
+            f = _filtered_yaw_rate(f, measured, 0.01, tau)
+            if t > 10.0:
+                values.append(f)
+        swings[tau] = max(values) - min(values)
+    assert swings[0.0] == pytest.approx(0.1, rel=0.01)
+    assert swings[1.0] < 0.35 * swings[0.0]
