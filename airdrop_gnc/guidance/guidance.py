@@ -77,6 +77,10 @@ RETURN_TO_LOITER_LAP_FRACTION = 0.25
 EXIT_MISS_TOLERANCE_M = 1.0    # loiter exit at a jump: predicted uncorrectable miss accepted
 EXIT_LOOKAHEAD_SAMPLES = 16    # points of the next loiter lap checked for an exit
 CAPTURE_LENGTH_TOLERANCE_TURN_RADII = 0.5   # capture the line if the entry is this far behind
+FINAL_TURN_STRAIGHT_TURN_RADII = 0.1   # commit to the turn onto the line when the straight
+                                       # before it is this short
+FINAL_TURN_RELEASE_TURN_RADII = 2.0    # give the committed turn up this far off the line
+FINAL_TURN_MAX_RAD = 1.1 * math.pi   # no commitment to a loop (its end is not a tangency)
 
 
 @dataclass(frozen=True)
@@ -94,6 +98,7 @@ class GuidanceState:
     final_line_heading_rad: float | None = None  # latched at capture
     final_length_m: float | None = None          # planned final-leg length [m]
     first_turn_sign: int = 0                     # Dubins direction hysteresis
+    final_turn_sign: int = 0                     # committed to the turn onto the line
     s_turn_sign: int = 0                         # 0: no S-turn
     brake_trim: float = 0.0                      # final line: integral of the glide error
     loop_left_rad: float | None = None           # a 360 on the final line in progress
@@ -108,6 +113,9 @@ class GuidanceState:
     height_excess_m: float | None = None
     loiter_radius_m: float | None = None         # effective (widened for wind)
     sink_est_mps: float | None = None            # adapted brakes-off sink rate
+    last_wind_ne_mps: tuple[float, float] | None = None   # last converged wind estimate
+    air_course_rad: float | None = None          # course of the air-relative velocity
+    turn_rate_est_radps: float | None = None     # filtered rate of that course
     airspeed_est_mps: float | None = None        # adapted brakes-off airspeed
     status: str = 'ok'
 
@@ -184,6 +192,7 @@ def _wind_ne(wind: WindEstimate | None) -> tuple[tuple[float, float], bool]:
 
 def _enter(state: GuidanceState, phase: str, t_s: float, reason: str):
     state = replace(state, phase=phase, t_phase_start_s=t_s, first_turn_sign=0, s_turn_sign=0,
+                    final_turn_sign=0,
                     brake_trim=0.0,
                     loop_left_rad=None, loop_last_heading_rad=None, below_need_since_s=None,
                     on_final_line=False if phase in ('homing', 'energy_management')
@@ -238,8 +247,18 @@ def guidance_step(state: GuidanceState, nav: NavEstimate | None, wind: WindEstim
     pos = np.asarray(nav.position_ned_m, dtype=float)
     vel = np.asarray(nav.velocity_ned_mps, dtype=float)
     wind_ne, wind_ok = _wind_ne(wind)
+    wind_note = ''
+    if wind_ok:
+        state = replace(state, last_wind_ne_mps=wind_ne)
+    elif state.last_wind_ne_mps is not None:
+        # the estimator lost convergence (its covariance grows on long straight legs): the
+        # air mass has not stopped moving, keep planning with its last converged estimate
+        wind_ne, wind_note = state.last_wind_ne_mps, 'wind not converged: last estimate held'
+    else:
+        wind_note = 'wind not converged: planning in still air'
     rates = np.asarray(nav.rates_frd_radps, dtype=float)
     turn_rate = float(rates[2]) if rates.shape == (3,) and math.isfinite(rates[2]) else 0.0
+    state, turn_rate = _turn_rate_estimate(state, params, vel, wind_ne, turn_rate, t_s)
     pos_ne, heading = (float(pos[0]), float(pos[1])), float(nav.heading_rad)
     brake = state.command.brake_sym
     state = _adapt_glide(state, params, float(vel[2]), wind, wind_ok, t_s)
@@ -249,7 +268,7 @@ def guidance_step(state: GuidanceState, nav: NavEstimate | None, wind: WindEstim
                ground_speed_mps=float(math.hypot(vel[0], vel[1])),
                ground_vel_ne_mps=(float(vel[0]), float(vel[1])), wind_ne_mps=wind_ne,
                mission=mission, params=params,
-               wind_note='' if wind_ok else 'wind not converged: planning in still air',
+               wind_note=wind_note,
                plan_pose=_lead_pose(pos_ne, heading, turn_rate, params.airspeed_at(brake),
                                     wind_ne, params.turn_lag_s),
                plan_height_m=float(-pos[2]) - params.sink_at(brake) * params.turn_lag_s)
@@ -289,6 +308,28 @@ def guidance_step(state: GuidanceState, nav: NavEstimate | None, wind: WindEstim
     changes.extend(more)
     state = replace(state, command=cmd, t_last_s=t_s)
     return state, cmd, tuple(changes)
+
+
+def _turn_rate_estimate(state: GuidanceState, params: GuidanceParams, vel, wind_ne,
+                        yaw_rate: float, t_s: float):
+    """Turn rate for the lead pose: the low-passed rate of the course of the air-relative
+    velocity (ground velocity minus the wind estimate).  The body yaw rate is not used
+    directly: the IMU sits on the payload, which twists on its riser (a swing of a few
+    seconds), and that rate times the lead time would swing the planned pose."""
+    an, ae = float(vel[0]) - wind_ne[0], float(vel[1]) - wind_ne[1]
+    if not (math.isfinite(an) and math.isfinite(ae)) or math.hypot(an, ae) < MIN_COURSE_SPEED_MPS:
+        return state, yaw_rate
+    course = math.atan2(ae, an)
+    dt = t_s - state.t_last_s
+    est = state.turn_rate_est_radps
+    if state.air_course_rad is None or est is None or dt <= 0.0 or dt > 2.0:
+        est = yaw_rate if est is None else est
+    else:
+        raw = pl.wrap_pi(course - state.air_course_rad) / dt
+        tau = params.turn_rate_filter_s
+        a = 1.0 if tau <= 0.0 else 1.0 - math.exp(-dt / tau)
+        est = est + a * (raw - est)
+    return replace(state, air_course_rad=course, turn_rate_est_radps=est), est
 
 
 def _adapt_glide(state: GuidanceState, params: GuidanceParams, v_down_mps: float,
@@ -440,7 +481,8 @@ def _homing(state: GuidanceState, ctx: _Ctx):
     return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
 
 
-def _on_line(ctx: _Ctx, approach: pl.Approach) -> float | None:
+def _on_line(ctx: _Ctx, approach: pl.Approach, wide: bool = False,
+             heading_factor: float = 1.0) -> float | None:
     """Distance to the flare point if the vehicle is inbound on the final line (heading and
     cross-track within the capture corridor, short of the flare point), else None."""
     p = ctx.params
@@ -449,7 +491,10 @@ def _on_line(ctx: _Ctx, approach: pl.Approach) -> float | None:
     along = approach.along_to_flare_m(ctx.pos_ne_m)
     corridor = max(p.capture_cross_track_min_m,
                    p.capture_cross_track_turn_radii * p.turn_radius_m)
-    if abs(heading_err) <= p.capture_heading_rad and abs(cross) <= corridor and along > 0.0:
+    tol = p.capture_heading_rad * heading_factor
+    if wide:     # at the end of a committed turn onto the line (its rate still dying out)
+        corridor = FINAL_TURN_RELEASE_TURN_RADII * p.turn_radius_m
+    if abs(heading_err) <= tol and abs(cross) <= corridor and along > 0.0:
         return along
     return None
 
@@ -580,6 +625,19 @@ def _final_approach(state: GuidanceState, ctx: _Ctx):
         loop_back = (sol.status == 'matched' and along is not None
                      and sol.length_m > along + CAPTURE_LENGTH_TOLERANCE_TURN_RADII
                      * p.turn_radius_m)
+        if sol.status == 'low' and along is None:
+            # no entry is reachable with the height left: the straightest way to the target
+            # is the line itself, so take it from a wider corridor
+            along = _on_line(ctx, approach, wide=True)
+        if state.final_turn_sign and along is None:
+            done = _final_turn(state, ctx, approach)
+            if done is not None:
+                return done
+            # the turn is through at the pose ahead: its rate is still dying out
+            along = _on_line(ctx, approach, wide=True, heading_factor=2.0)
+            state = replace(state, final_turn_sign=0)
+            if along is not None:
+                loop_back = False
         if along is not None and not loop_back:
             # on the line: fly it; brake, S-turns and 360s burn what is left to burn.  (A
             # matched plan to an entry behind, a loop back onto a longer leg, is flown
@@ -615,6 +673,20 @@ def _intercept(state: GuidanceState, ctx: _Ctx, approach: pl.Approach, sol: pl.L
                         DUBINS_DIRECTION_HYSTERESIS_TURN_RADII * p.turn_radius_m)
     sign, angle = path.first_turn_sign, path.first_turn_rad
     turn = sign * min(p.plan_turn_rate_radps, p.heading_gain_per_s * angle)
+    last = path.signs[2]
+    if (p.commit_final_turn and last != 0 and path.signs[1] == 0
+            and path.params[1] * path.radius_m <= FINAL_TURN_STRAIGHT_TURN_RADII
+            * p.turn_radius_m and (path.signs[0] == last or path.params[0] < 1e-3)
+            and sol.status in ('matched', 'jump', 'jump_long', 'low')
+            and path.params[0] + path.params[2] <= FINAL_TURN_MAX_RAD):
+        # the straight before the turn onto the line is used up: fly that turn through
+        # (its rate shaped so it ends on the line), not a re-planned path whose shortest
+        # word flips at the tangency
+        state = replace(state, final_turn_sign=last)
+        done = _final_turn(state, ctx, approach)
+        if done is not None:
+            return done
+        state = replace(state, final_turn_sign=0)
     psi_d = ctx.plan_pose[2] + sign * angle
     h_need = (approach.flare_height_m + approach.final_height_m(sol.length_m)
               + p.sink_rate_mps * path.length_m / p.airspeed_mps + p.arrival_height_margin_m
@@ -624,6 +696,42 @@ def _intercept(state: GuidanceState, ctx: _Ctx, approach: pl.Approach, sol: pl.L
                     height_needed_m=h_need, height_excess_m=ctx.height_m - h_need,
                     status=ctx.status(f'intercept ({path.word}), final leg '
                                       f'{sol.length_m:.0f} m, {sol.status}'))
+    return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
+
+
+def _final_turn(state: GuidanceState, ctx: _Ctx, approach: pl.Approach):
+    """The committed turn (sign ``state.final_turn_sign``) onto the final line: the turn
+    rate whose circle (from the pose ``turn_lag_s`` ahead) ends tangent to the line,
+    within the turn-rate cap; None once the heading is within the capture angle (or the
+    turn can no longer end near the line): then the line is captured or the path
+    re-planned."""
+    p = ctx.params
+    sgn = state.final_turn_sign
+    pn, pe, psi = ctx.plan_pose
+    if state.air_course_rad is not None and state.turn_rate_est_radps is not None:
+        # the heading of the air-relative velocity (the payload's yaw, which the IMU
+        # measures, lags and swings about it in a turn)
+        psi = state.air_course_rad + state.turn_rate_est_radps * p.turn_lag_s
+    eps = pl.wrap_pi(psi - approach.heading_rad)
+    cross = approach.cross_track_m((pn, pe))
+    if abs(pl.wrap_pi(ctx.heading_rad - approach.heading_rad)) <= p.capture_heading_rad \
+            or abs(eps) <= p.capture_heading_rad:
+        return None
+    if abs(cross) > FINAL_TURN_RELEASE_TURN_RADII * p.turn_radius_m + 2.0 * p.turn_radius_m:
+        return None
+    v = p.airspeed_mps
+    cap = p.turn_rate_cap_radps
+    denom = 1.0 - math.cos(eps)
+    rho = sgn * cross / denom if denom > 1e-6 else -1.0
+    if rho <= 0.0:
+        rate = cap                                 # already across: as tight as it may
+    else:
+        rate = _clamp(v / rho, p.plan_turn_rate_radps, cap)
+    turn = sgn * rate
+    psi_d = approach.heading_rad
+    state = replace(state, status=ctx.status(
+        f'turn onto the final line, {math.degrees(abs(eps)):.0f} deg to go, '
+        f'radius {v / rate:.0f} m'))
     return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
 
 
@@ -659,6 +767,7 @@ def _glide_trim(state: GuidanceState, ctx: _Ctx, required: float, brake_ff: floa
     glide_now = (un * ctx.ground_vel_ne_mps[0] + ue * ctx.ground_vel_ne_mps[1]) / ctx.v_down_mps
     err = glide_now - required          # > 0: flatter than needed, more brake
     total = brake_ff + trim
+    err *= pl.brake_glide_sign(line_heading, ctx.wind_ne_mps, p)   # > 0: more brake
     if (err > 0.0 and total >= p.brake_sym_max) or (err < 0.0 and total <= 0.0):
         return trim
     return _clamp(trim + p.glide_trim_gain * err * dt, -p.brake_sym_max, p.brake_sym_max)
@@ -686,6 +795,15 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
     cross = approach.cross_track_m(ctx.pos_ne_m)
     h_avail = ctx.height_m - ctx.mission.flare_height_m
     r = p.turn_radius_m
+    if along < -r and h_avail > p.sink_rate_mps * math.pi * r / p.airspeed_mps:
+        # past the flare point with the height for a turn back (the line was flown too
+        # high: a wind-estimate error, a gust): back to the loiter, re-plan from there
+        state = replace(state, final_line_heading_rad=None, final_length_m=None)
+        state, ch = _enter(state, 'energy_management', ctx.t_s,
+                           f'{-along:.0f} m past the flare point, {h_avail:.0f} m high: '
+                           f'back to the loiter')
+        state, cmd, more = _energy_management(state, ctx)
+        return state, cmd, (ch,) + more
     if along <= 0.0 or h_avail <= 0.0:
         required, brake, glide_max = 0.0, p.brake_sym_max, 0.0
     else:
@@ -711,12 +829,14 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
                  / p.sink_at(p.final_brake_sym_nominal))
     h_s = h_avail - d_cut / glide_nom if glide_nom > 0.0 else 0.0
     required_s = (along - d_cut) / h_s if along > d_cut and h_s > 0.0 else float('inf')
-    far_too_high = required > 0.0 and along > d_cut and (
+    # a new S-turn only with room for a reversal and the way back before d_cut
+    room = along > d_cut + (p.s_turn_room_turn_radii * r if s_sign == 0 else 0.0)
+    far_too_high = required > 0.0 and room and (
         glide_max > p.s_turn_trigger_ratio * required or (s_sign != 0 and glide_max > required))
     # S-turns done but on a leg back toward the line: finish the leg across the line
     finishing = s_sign != 0 and not far_too_high and s_sign * cross < 0.0
     if far_too_high or finishing:
-        b_max = p.brake_sym_max
+        b_max = pl.s_turn_brake(p, w_along)
         alpha = pl.s_turn_angle_rad(p, min(required_s, glide_max), w_along)
         s_sign = s_sign or 1
         # reverse where the turn will end the leg at the corridor's half-width

@@ -53,6 +53,8 @@ class GuidanceParams:
     turn_lag_s: float = _f(1.5, ge=0.0, doc='time constant of the turn-rate response to the '
                                             'demand (controller + canopy) [s]; plans start '
                                             'from the pose this far ahead')
+    turn_rate_filter_s: float = _f(1.0, ge=0.0, doc='low-pass of the air-relative course rate '
+                                                    'the lead pose turns at [s]')
 
     adapt_glide: bool = _f(True, doc='follow the sink rate and airspeed actually flown')
     glide_adapt_time_s: float = _f(20.0, gt=0.0, doc='time constant of that adaptation [s]')
@@ -88,6 +90,11 @@ class GuidanceParams:
         0.2, ge=0.0, le=1.0, doc='brake the final leg is planned with (authority both ways)')
     capture_heading_rad: float = _f(0.35, gt=0.0, le=math.pi,
                                     doc='heading error within which the final line is captured')
+    commit_final_turn: bool = _f(False, doc='once the straight before the turn onto the '
+                                            'final line is used up, fly that turn through '
+                                            '(rate shaped to end tangent to the line) '
+                                            'instead of re-planning it every step; for a '
+                                            'vehicle whose turn lags the plan')
     capture_cross_track_turn_radii: float = _f(0.3, gt=0.0)
     capture_cross_track_min_m: float = _f(5.0, ge=0.0)
     line_lookahead_turn_radii: float = _f(1.0, gt=0.0,
@@ -105,6 +112,9 @@ class GuidanceParams:
                                              doc='S-turns reverse at this cross-track offset')
     s_turn_min_distance_turn_radii: float = _f(
         1.0, ge=0.0, doc='no S-turn closer than this to the flare point')
+    s_turn_room_turn_radii: float = _f(
+        0.0, ge=0.0, doc='a new S-turn starts only this much farther out than '
+                         's_turn_min_distance (room to reverse and come back to the line)')
     loop_min_distance_turn_radii: float = _f(
         2.0, ge=0.0, doc='no 360 turn on the final closer than this to the flare point')
 

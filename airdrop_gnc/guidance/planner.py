@@ -333,7 +333,7 @@ def s_turn_along_speed_mps(params: GuidanceParams, angle_rad: float,
     """Mean ground speed [m/s] along the line while S-turning at ``angle_rad`` off it at
     ``brake_sym_max``: straight legs across the corridor (2 x half-width) and reversals
     through twice the angle at the planned turn rate (in the air mass)."""
-    v = params.airspeed_at(params.brake_sym_max)
+    v = params.airspeed_at(s_turn_brake(params, w_along_mps))
     rate = params.plan_turn_rate_radps
     width = 2.0 * params.s_turn_half_width_turn_radii * params.turn_radius_m
     if angle_rad <= 1e-6:
@@ -350,7 +350,7 @@ def s_turn_glide(params: GuidanceParams, w_along_mps: float,
     given) at ``brake_sym_max``; negative if the wind carries the vehicle back."""
     angle = params.s_turn_max_angle_rad if angle_rad is None else angle_rad
     return (s_turn_along_speed_mps(params, angle, w_along_mps)
-            / params.sink_at(params.brake_sym_max))
+            / params.sink_at(s_turn_brake(params, w_along_mps)))
 
 
 def s_turn_angle_rad(params: GuidanceParams, required_glide: float,
@@ -405,23 +405,48 @@ def resolve_jump(sol: LegSolution, approach: Approach, wind_ne_mps,
 def final_glide_brake(required_glide: float, approach_heading_rad: float, wind_ne_mps,
                       params: GuidanceParams) -> tuple[float, float]:
     """Symmetric brake in [0, brake_sym_max] whose ground glide ratio along the leg is
-    closest to ``required_glide`` (ground distance per height); and the ground glide
-    ratio at ``brake_sym_max`` (for the S-turn decision)."""
+    closest to ``required_glide`` (ground distance per height); and the steepest ground
+    glide ratio the brake can give (for the S-turn decision).
+
+    The brake model is linear in airspeed and sink, so the glide is monotonic in the
+    brake, but either way: a canopy whose brake cuts the sink more than the airspeed
+    glides flatter braked in still air (and steeper only in a headwind)."""
     def glide(b):
         return ground_speed_along(params.airspeed_at(b), wind_ne_mps,
                                   approach_heading_rad) / params.sink_at(b)
 
     b_max = params.brake_sym_max
     g0, g_max = glide(0.0), glide(b_max)
-    if required_glide >= g0:
-        return 0.0, g_max
-    if required_glide <= g_max:
-        return b_max, g_max
-    lo, hi = 0.0, b_max
+    steep_b, flat_b = (b_max, 0.0) if g_max <= g0 else (0.0, b_max)
+    g_steep, g_flat = min(g0, g_max), max(g0, g_max)
+    if required_glide >= g_flat:
+        return flat_b, g_steep
+    if required_glide <= g_steep:
+        return steep_b, g_steep
+    lo, hi = steep_b, flat_b          # glide(lo) < required < glide(hi)
     for _ in range(30):
         mid = 0.5 * (lo + hi)
         if glide(mid) > required_glide:
-            lo = mid
-        else:
             hi = mid
-    return 0.5 * (lo + hi), g_max
+        else:
+            lo = mid
+    return 0.5 * (lo + hi), g_steep
+
+
+def brake_glide_sign(approach_heading_rad: float, wind_ne_mps,
+                     params: GuidanceParams) -> float:
+    """+1 if braking steepens the ground glide along the leg, -1 if it flattens it."""
+    def glide(b):
+        return ground_speed_along(params.airspeed_at(b), wind_ne_mps,
+                                  approach_heading_rad) / params.sink_at(b)
+    return 1.0 if glide(params.brake_sym_max) <= glide(0.0) else -1.0
+
+
+def s_turn_brake(params: GuidanceParams, w_along_mps: float) -> float:
+    """The brake S-turns are flown with: whichever of 0 and ``brake_sym_max`` gives the
+    steeper glide along the line."""
+    b = params.brake_sym_max
+    braked = (params.airspeed_at(b) + w_along_mps) / params.sink_at(b)
+    free = (params.airspeed_mps + w_along_mps) / params.sink_rate_mps
+    return b if braked <= free else 0.0
+

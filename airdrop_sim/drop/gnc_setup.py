@@ -41,7 +41,15 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         airspeed_change_full_brake=vehicle.braked_airspeed_factor - 1.0,
         sink_change_full_brake=vehicle.braked_sink_factor - 1.0,
         # the canopy's own turn lag plus the winches' travel (0.4 m/s over the stroke)
-        turn_lag_s=vehicle.turn_time_constant_s + 1.0)
+        turn_lag_s=vehicle.turn_time_constant_s + 1.0,
+        # S-turns narrow enough to be flown back onto the line before its last stretch
+        # (a cargo canopy's turn radius is some 230 m), started on a small excess: the
+        # brake of these canopies hardly steepens the still-air glide
+        s_turn_half_width_turn_radii=0.5, s_turn_min_distance_turn_radii=2.0,
+        s_turn_room_turn_radii=2.0, entry_clearance_turn_radii=1.0,
+        s_turn_trigger_ratio=1.03,
+        # the turn onto the final line lags the plan (canopy + winches): commit to it
+        commit_final_turn=True)
     turn = TurnControllerParams(turn_rate_per_delta_a_radps=vehicle.turn_rate_per_delta_a_radps,
                                 yaw_time_constant_s=vehicle.turn_time_constant_s,
                                 delta_a_max=DELTA_A_MAX, turn_rate_limit_radps=turn_limit)
