@@ -30,16 +30,15 @@ def drop(preset, scenario, seed=0):
     return _cache[key]
 
 
-ACCURACY_PENDING = pytest.mark.xfail(
-    strict=False, reason='whole-drop accuracy on the 9-DoF model is still being tuned: '
-                         'seed 0 misses gpdas calm 101 m, steady_wind 156 m; snowflake calm '
-                         '44 m, steady_wind 15 m (the guidance lands within 2.4 m on its '
-                         'kinematic test plant)')
+GPDAS_CALM_PENDING = pytest.mark.xfail(
+    strict=True, reason='gpdas in calm air reaches the final line ~11 m high and its brake '
+                        'cannot steepen the still-air glide (braking flattens it on this '
+                        'model): seed 0 lands 52 m long')
 
 
-@ACCURACY_PENDING
-@pytest.mark.parametrize('preset', ['gpdas', 'snowflake'])
-@pytest.mark.parametrize('scenario', ['calm', 'steady_wind'])
+@pytest.mark.parametrize('preset, scenario', [
+    pytest.param('gpdas', 'calm', marks=GPDAS_CALM_PENDING),
+    ('gpdas', 'steady_wind'), ('snowflake', 'calm'), ('snowflake', 'steady_wind')])
 def test_lands_within_15_m(preset, scenario):
     s = drop(preset, scenario).summary
     assert set(s) == SUMMARY_KEYS
@@ -137,7 +136,9 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
     assert 'release.height_m' in capsys.readouterr().err
 
 
-@ACCURACY_PENDING
+@pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not yet accurate: seeds '
+                   '0-9 missed 204, 719, 256, 12, 299, 586, 516, 9, 464, 206 m (median '
+                   '~280 m): the wind estimate errs by 4-7 m/s on the final leg')
 @pytest.mark.slow
 def test_turbulent_batch_median_within_25_m():
     misses = [run_drop(load_params('gpdas'), load_scenario('turbulent'), seed).summary['miss_m']
