@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 
 from airdrop_sim.params_io import spec, validate
 
-from . import _checks
+from airdrop_sim import checks as _checks
 
 __all__ = ['AllocationParams', 'AllocationState', 'LinePullCommand', 'PRIORITIES',
            'allocate_fractions', 'allocation_init', 'allocation_step', 'pull_fractions']

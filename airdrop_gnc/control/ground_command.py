@@ -30,7 +30,7 @@ from numbers import Integral
 
 from airdrop_sim.params_io import spec, validate
 
-from . import _checks
+from airdrop_sim import checks as _checks
 
 __all__ = ['GROUND_KINDS', 'GroundCommand', 'GroundCommandLimits', 'validate_ground_command']
 

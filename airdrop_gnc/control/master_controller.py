@@ -63,7 +63,7 @@ from airdrop_gnc.guidance.mission import Mission
 from airdrop_gnc.navigation.estimate import NavEstimate
 from airdrop_sim.params_io import ParameterError, from_mapping, spec, validate
 
-from . import _checks
+from airdrop_sim import checks as _checks
 from .allocation import (AllocationParams, AllocationState, LinePullCommand,
                          allocation_init, allocation_step)
 from .ground_command import GroundCommand, GroundCommandLimits, validate_ground_command

@@ -54,7 +54,7 @@ from dataclasses import dataclass, field
 
 from airdrop_sim.params_io import spec, validate
 
-from . import _checks
+from airdrop_sim import checks as _checks
 
 __all__ = ['TurnControllerParams', 'TurnControllerState', 'turn_init', 'turn_step',
            'heading_hold_demand_radps', 'yaw_rate_ned_radps']

@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 
 from airdrop_sim.params_io import spec, validate
 
-from . import _checks
+from airdrop_sim import checks as _checks
 
 __all__ = ['DriveBoxParams', 'DriveState', 'DriveOutput', 'drive_initial_state',
            'drive_step', 'FAULT_SETPOINT_NOT_FINITE', 'FAULT_POT_NOT_FINITE']

@@ -28,7 +28,7 @@ import numpy as np
 
 from airdrop_sim.params_io import ParameterError, spec, validate
 
-from . import _checks
+from airdrop_sim import checks as _checks
 from .drive_box import DriveBoxParams, DriveState, drive_initial_state, drive_step
 from .line_load import LineLoadParams, line_tension_n
 from .winch import (WinchParams, WinchState, read_potentiometer_m, winch_initial_state,

@@ -51,7 +51,7 @@ import numpy as np
 
 from airdrop_sim.params_io import ParameterError, spec, validate
 
-from . import _checks
+from airdrop_sim import checks as _checks
 
 __all__ = ['WinchParams', 'WinchState', 'WinchOutput', 'winch_initial_state',
            'winch_step', 'read_potentiometer_m', 'FAULT_TENSION_ABOVE_STALL']
