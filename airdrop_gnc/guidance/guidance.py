@@ -432,6 +432,16 @@ def _plan_needed(state: GuidanceState, ctx: _Ctx):
 
 # --- phases --------------------------------------------------------------------------------
 
+def _enter_final_line(state: GuidanceState, ctx: _Ctx, approach, length_m: float,
+                      reason: str):
+    """Homing straight onto the final line, already on it, ``length_m`` from the target."""
+    state = replace(state, on_final_line=True, final_line_heading_rad=approach.heading_rad,
+                    final_length_m=length_m)
+    state, ch = _enter(state, 'final_approach', ctx.t_s, reason)
+    state, cmd, more = _final_approach(state, ctx)
+    return state, cmd, (ch,) + more
+
+
 def _homing(state: GuidanceState, ctx: _Ctx):
     p = ctx.params
     state, approach, h_need, radius = _plan_needed(state, ctx)
@@ -443,26 +453,19 @@ def _homing(state: GuidanceState, ctx: _Ctx):
         return state, cmd, (ch,) + more
     line = _straight_in(state, ctx, approach)
     if line is not None:
-        state = replace(state, on_final_line=True, final_line_heading_rad=approach.heading_rad,
-                        final_length_m=line)
-        state, ch = _enter(state, 'final_approach', ctx.t_s,
-                           f'on the extended final line, {line:.0f} m out, within the '
-                           f'glide-slope authority: straight-in final')
-        state, cmd, more = _final_approach(state, ctx)
-        return state, cmd, (ch,) + more
+        return _enter_final_line(state, ctx, approach, line,
+                                 f'on the extended final line, {line:.0f} m out, within the '
+                                 f'glide-slope authority: straight-in final')
     along = _on_line(ctx, approach)
     passing_entry = along is not None and along <= approach.nominal_length_m
     if passing_entry and _line_can_absorb(ctx, approach, along):
         # homing along the extended final line and passing its entry: every metre further
         # costs two of path to come back, so if brake and S-turns can burn the excess on
         # the line, fly it straight in (else loiter: the excess pays for the way back)
-        state = replace(state, on_final_line=True, final_line_heading_rad=approach.heading_rad,
-                        final_length_m=along)
-        state, ch = _enter(state, 'final_approach', ctx.t_s,
-                           f'passing the final-leg entry inbound, {ctx.height_m - h_need:.0f} m '
-                           f'to burn on the line: straight-in final with S-turns')
-        state, cmd, more = _final_approach(state, ctx)
-        return state, cmd, (ch,) + more
+        return _enter_final_line(state, ctx, approach, along,
+                                 f'passing the final-leg entry inbound, '
+                                 f'{ctx.height_m - h_need:.0f} m to burn on the line: '
+                                 f'straight-in final with S-turns')
     cn, ce = ctx.mission.loiter_ne_m
     dn, de = cn - ctx.pos_ne_m[0], ce - ctx.pos_ne_m[1]
     dist = math.hypot(dn, de)
