@@ -842,6 +842,10 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
         b_max = pl.s_turn_brake(p, w_along)
         alpha = pl.s_turn_angle_rad(p, min(required_s, glide_max), w_along)
         s_sign = s_sign or 1
+        if not far_too_high:
+            # the leg back needs an angle that reaches the line: the energy angle is ~0 once
+            # nothing is left to burn, which would fly on parallel to the line, off it
+            alpha = max(alpha, math.atan(abs(cross) / (p.line_lookahead_turn_radii * r)))
         # reverse where the turn will end the leg at the corridor's half-width
         if far_too_high and s_sign * cross >= (p.s_turn_half_width_turn_radii * r
                                                - r * (1.0 - math.cos(alpha))):

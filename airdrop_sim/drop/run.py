@@ -1,17 +1,20 @@
-"""Fly one drop from release to touchdown, every piece at its own rate, in one process.
+"""Fly one drop from release to touchdown in one process: the node graph without DDS.
 
-Per physics step (the preset's integration step): the truth derivative feeds the
-sensor suite (IMU 100 Hz, GNSS 5 Hz, baro 25 Hz, magnetometer 50 Hz); navigation fuses
-what arrived; the wind estimator follows; guidance runs at the master controller's
-4 Hz; the master turns guidance (or a valid ground command) into line-pull set-points;
-the drive boxes and winches, loaded by the line tension from the dynamics, move the
-lines; their positions are the brake inputs of the next RK4 step.
+The loop is cut into the stages the nodes run (``airdrop_sim.drop.stages``) and wired
+the way the lockstep graph wires them: on each tick (10 ms by default) the dynamics
+integrates first and its frame (sensor readings of the tick, truth, dynamic pressure)
+is seen by every stage in the same tick; every other output is seen one tick later,
+as a message published during tick k is taken by its subscribers on tick k + 1.  So the
+chain sensors -> navigation -> guidance -> master -> drive box -> winch -> brakes has the
+graph's transport delays (one tick a hop), and ``airdrop-graph --mode lockstep`` lands
+where this does.  Guidance runs on the master controller's 4 Hz grid, the master and
+the drive boxes every tick, the winches in substeps of at most 5 ms under the load the
+load simulator derives from the canopy's dynamic pressure.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from dataclasses import dataclass, field
 from typing import Callable, Optional, Sequence
@@ -19,25 +22,32 @@ from typing import Callable, Optional, Sequence
 import numpy as np
 
 from airdrop_gnc.control.ground_command import GroundCommand
-from airdrop_gnc.control.master_controller import master_init, master_step
-from airdrop_gnc.guidance.guidance import guidance_init, guidance_step
-from airdrop_gnc.navigation.ekf import nav_init, nav_step
 from airdrop_gnc.navigation.samples import NavSamples
-from airdrop_gnc.navigation.wind import wind_init, wind_inputs_from_nav, wind_step
 from airdrop_sim.drop.gnc_setup import GncConfig, gnc_config
-from airdrop_sim.drop.release import build_wind, release_state, release_trim
+from airdrop_sim.drop.stages.actuator import ActuatorStage
+from airdrop_sim.drop.stages.dynamics import DynamicsStage
+from airdrop_sim.drop.stages.guidance import GuidanceStage
+from airdrop_sim.drop.stages.master import MasterStage
+from airdrop_sim.drop.stages.navigation import NavigationStage
+from airdrop_sim.drop.stages.winch import WinchStage
+from airdrop_sim.drop.summary import drop_summary
 from airdrop_sim.drop.vehicle import vehicle_figures
-from airdrop_sim.hardware.steering import steering_initial_state, steering_step
-from airdrop_sim.model import packed as pk
-from airdrop_sim.model import state as st
-from airdrop_sim.model.kinematics import payload_truth
 from airdrop_sim.model.params import ModelParams
 from airdrop_sim.model.rotations import euler_from_quat
-from airdrop_sim.model.simulate import Plant, touchdown_step_s
 from airdrop_sim.scenario import Scenario
-from airdrop_sim.sensors.suite import initial_suite_state, step_suite
 
 RECORD_PERIOD_S = 0.1
+DEFAULT_TICK_S = 0.01
+
+
+def default_tick_s(step_s: float) -> float:
+    """The whole number of physics steps closest to DEFAULT_TICK_S (at least one)."""
+    return max(1, round(DEFAULT_TICK_S / step_s)) * step_s
+
+
+def steering_rng(seed: int) -> np.random.Generator:
+    """The potentiometer-noise stream of the winches for a drop seed."""
+    return np.random.default_rng(np.random.SeedSequence(seed).spawn(5)[4])
 
 
 @dataclass(frozen=True)
@@ -81,126 +91,102 @@ class DropResult:
     nav_counters: dict          # samples fused / gated / refused per sensor
 
 
-def _heading_diff_deg(a_rad: float, b_rad: float) -> float:
-    d = (a_rad - b_rad + math.pi) % (2 * math.pi) - math.pi
-    return abs(math.degrees(d))
+def drop_setup(params: ModelParams, scenario: Scenario) -> GncConfig:
+    """The GNC configuration of a drop: vehicle figures measured on the model at half
+    the release height, turned into mission, guidance, master, navigation parameters."""
+    from airdrop_sim.model.simulate import Plant
+    plant = Plant.build(params, ground_altitude_m=scenario.drop_zone.ground_altitude_m)
+    vehicle = vehicle_figures(plant, scenario.drop_zone.ground_altitude_m
+                              + 0.5 * scenario.release.height_m)
+    return gnc_config(scenario, vehicle, params.steering)
 
 
 def run_drop(params: ModelParams, scenario: Scenario, seed: int = 0, *,
              ground_commands: Sequence[TimedGroundCommand] = (),
+             tick_s: Optional[float] = None, config: Optional[GncConfig] = None,
              progress: Optional[Callable[[float, float], None]] = None) -> DropResult:
-    """Fly ``scenario`` with ``params``; deterministic for a given seed."""
-    wall0 = time.perf_counter()
-    plant = Plant.build(params, ground_altitude_m=scenario.drop_zone.ground_altitude_m)
-    trim = release_trim(plant, scenario)
-    vehicle = vehicle_figures(plant, scenario.drop_zone.ground_altitude_m
-                              + 0.5 * scenario.release.height_m)
-    cfg = gnc_config(scenario, vehicle, params.steering)
-    wind = build_wind(scenario, trim.airspeed_mps, seed)
-    x = release_state(plant, scenario, trim)
-    x[st.JOINT_VELOCITY_NED] += wind.velocity_ned(0.0, x[st.JOINT_POSITION_NED])
+    """Fly ``scenario`` with ``params``; deterministic for a given seed.
 
-    dt = plant.step_s
-    p = plant.packed
-    area = params.canopy.area_m2
-    ground_alt = scenario.drop_zone.ground_altitude_m
-    sensors = initial_suite_state(scenario.sensors, seed)
-    steer = steering_initial_state(cfg.steering)
-    steer_rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(5)[4])
-    master = master_init(cfg.mission, cfg.master, 0.0)
-    guidance = guidance_init(cfg.mission, cfg.guidance, 0.0)
-    nav_state = None
-    nav_est = None
-    wind_state = wind_init(cfg.wind, 0.0)
-    wind_est = None
-    guidance_cmd = None
-    next_guidance_s = 0.0
-    guidance_period = 1.0 / cfg.master.control_rate_hz
-    setpoints = (0.0, 0.0)
-    brakes = np.zeros(2)
+    ``ground_commands`` are handed to the radio at ``deliver_at_s``; the master takes
+    them on the next tick.  ``config`` overrides the GNC configuration (default
+    ``drop_setup``).
+    """
+    wall0 = time.perf_counter()
+    cfg = config if config is not None else drop_setup(params, scenario)
+    tick = default_tick_s(params.integration.step_s) if tick_s is None else tick_s
+    dynamics = DynamicsStage(params, scenario, seed, tick)
+    tick = dynamics.tick_s
+    navigation = NavigationStage(cfg.nav, cfg.wind)
+    guidance = GuidanceStage(cfg.mission, cfg.guidance, cfg.master.control_rate_hz)
+    master = MasterStage(cfg.mission, cfg.master, tick)
+    actuator = ActuatorStage(cfg.steering.drive, tick)
+    winch = WinchStage(cfg.steering, params.canopy.area_m2, tick, steering_rng(seed))
+
+    # the latest message on each link, as its subscribers see it on the next tick
+    nav_msg = wind_msg = guidance_msg = setpoint_msg = None
+    mission_msg = cfg.mission
+    uplink: list[GroundCommand] = []
+    winch_msg = winch.initial_output()
+    motor_msg = np.zeros(2)
+
     pending = sorted(ground_commands, key=lambda c: c.deliver_at_s)
     events: list[tuple[float, str]] = []
     phases: list[tuple[float, str, str]] = []
     rec = DropRecord()
     next_record = 0.0
-    touchdown = None
-    t = 0.0
-    xdot = np.empty(st.STATE_SIZE)
-    aux = np.empty(pk.AUX_SIZE)
-    stroke = cfg.steering.winch.full_stroke_m
-    n_steps = int(scenario.max_duration_s / dt)
+    n_ticks = int(scenario.max_duration_s / tick)
+    frame = dynamics.start()
 
-    for i in range(n_steps):
-        env = plant.env(t, x, wind)
-        plant.kernel.rhs_into(x, brakes, env, p, xdot, aux)
-        truth = payload_truth(p, t, x, xdot)
-        sensors, readings = step_suite(sensors, truth, scenario.sensors,
-                                       ground_altitude_m=ground_alt)
+    for k in range(n_ticks + 1):
+        t = frame.t_s
+        nav_out = navigation.on_tick(NavSamples(frame.imu, frame.gnss, frame.baro,
+                                                frame.magnetometer))
+        g_cmd, changes = guidance.on_tick(t, nav_msg, wind_msg, mission_msg)
+        phases.extend((ch.t_s, ch.phase, ch.reason) for ch in changes)
+        m_out = master.on_tick(t, guidance_msg, nav_msg, tuple(uplink))
+        a_out = actuator.on_tick(setpoint_msg, winch_msg.potentiometer_m)
+        w_out = winch.on_tick(motor_msg, frame.q_bar_pa)
+        for source in (m_out.events, a_out.events, w_out.events):
+            events.extend((t, e) for e in source)
 
-        # Navigation: start on the first GNSS fix with a magnetometer sample.
-        if nav_state is None:
-            fix = next((g for g in readings.gnss if g.fix), None)
-            if fix is not None and readings.magnetometer:
-                nav_state = nav_init(cfg.nav, fix, readings.magnetometer[-1])
-        elif readings.imu or readings.gnss or readings.baro or readings.magnetometer:
-            nav_state, nav_est = nav_step(nav_state, NavSamples(
-                readings.imu, readings.gnss, readings.baro, readings.magnetometer), cfg.nav)
-            if readings.gnss and nav_est.valid:
-                wind_state, wind_est = wind_step(wind_state, wind_inputs_from_nav(nav_est),
-                                                 cfg.wind, max(0.0, nav_est.t_s - wind_state.t_s))
-
-        if t >= next_guidance_s - 1e-9:
-            mission = master.mission
-            guidance, guidance_cmd, changes = guidance_step(guidance, nav_est, wind_est,
-                                                            mission, cfg.guidance, t)
-            for ch in changes:
-                phases.append((ch.t_s, ch.phase, ch.reason))
-            next_guidance_s += guidance_period
-
-        delivered = []
+        # what this tick published
+        if nav_out.nav is not None and nav_out.nav.valid:    # only valid ones are published
+            nav_msg = nav_out.nav
+        if nav_out.wind is not None:
+            wind_msg = nav_out.wind
+        if g_cmd is not None:
+            guidance_msg = g_cmd
+        if m_out.line_pull is not None:
+            setpoint_msg = (m_out.line_pull.left_m, m_out.line_pull.right_m)
+        mission_msg = m_out.mission
+        uplink = []
         while pending and pending[0].deliver_at_s <= t + 1e-9:
-            delivered.append(pending.pop(0).command)
-        master, out = master_step(master, t, guidance_cmd, nav_est, tuple(delivered),
-                                  cfg.master, dt)
-        events.extend((t, e) for e in out.events)
-        if out.line_pull is not None:
-            setpoints = (out.line_pull.left_m, out.line_pull.right_m)
-
-        steer, s_out = steering_step(steer, setpoints, aux[pk.AUX_DYNAMIC_PRESSURE_AT], area,
-                                     cfg.steering, dt, steer_rng)
-        events.extend((t, e) for e in s_out.events)
-        brakes = np.clip(np.asarray(s_out.deflection_fraction, float), 0.0, 1.0)
+            uplink.append(pending.pop(0).command)
+        motor_msg = a_out.commands
+        winch_msg = w_out
 
         if t >= next_record - 1e-9:
-            _record(rec, t, truth, nav_est, wind_est, env, brakes, setpoints, s_out,
-                    guidance_cmd)
+            _record(rec, frame, nav_msg, wind_msg, setpoint_msg, w_out, guidance_msg)
             next_record += RECORD_PERIOD_S
-
-        x_new = plant.kernel.rk4_step(x, brakes, env, p, dt)
-        if not math.isfinite(x_new.sum()):
-            raise FloatingPointError(f'the dynamics diverged at t = {t:.2f} s')
-        if plant.payload_bottom_height_m(x_new) <= 0.0:
-            tau = touchdown_step_s(plant, x, brakes, env, dt)
-            x = plant.kernel.rk4_step(x, brakes, env, p, tau)
-            touchdown = t + tau
+        if frame.touchdown_s is not None:
             break
-        x = x_new
-        t = (i + 1) * dt
-        if progress is not None and i % 2000 == 0:
-            progress(t, -x[st.JOINT_POSITION_NED_AT + 2])
+        if progress is not None and k % 2000 == 0:
+            progress(t, dynamics.height_m)
+        if k == n_ticks:
+            raise RuntimeError(f'no touchdown within max_duration_s = {scenario.max_duration_s} s '
+                               f'(height left {dynamics.height_m:.1f} m)')
+        frame = dynamics.advance(w_out.positions_m)
 
-    if touchdown is None:
-        raise RuntimeError(f'no touchdown within max_duration_s = {scenario.max_duration_s} s '
-                           f'(height left {-x[st.JOINT_POSITION_NED_AT + 2]:.1f} m)')
-    plant.kernel.rhs_into(x, brakes, plant.env(touchdown, x, wind), p, xdot, aux)
-    truth = payload_truth(p, touchdown, x, xdot)
-    summary = _summary(scenario, truth, rec, phases, touchdown, time.perf_counter() - wall0)
-    counters = dataclasses.asdict(nav_state.counters) if nav_state is not None else {}
+    summary = _summary(scenario, frame.truth, rec, phases, frame.touchdown_s,
+                       time.perf_counter() - wall0)
+    counters = (dataclasses.asdict(navigation.counters) if navigation.counters is not None
+                else {})
     return DropResult(summary, rec.arrays(), tuple(events), tuple(phases), cfg, counters)
 
 
-def _record(rec, t, truth, nav_est, wind_est, env, brakes, setpoints, s_out, cmd):
-    rec.t_s.append(t)
+def _record(rec, frame, nav_est, wind_est, setpoints, w_out, cmd):
+    truth = frame.truth
+    rec.t_s.append(frame.t_s)
     rec.truth_position_ned_m.append(truth.position_ned_m)
     rec.truth_velocity_ned_mps.append(truth.velocity_ned_mps)
     rec.truth_heading_rad.append(euler_from_quat(truth.quat_frd_to_ned)[2])
@@ -208,34 +194,19 @@ def _record(rec, t, truth, nav_est, wind_est, env, brakes, setpoints, s_out, cmd
     rec.nav_position_ned_m.append(nav_est.position_ned_m if nav_est else nan3)
     rec.nav_velocity_ned_mps.append(nav_est.velocity_ned_mps if nav_est else nan3)
     rec.nav_heading_rad.append(nav_est.heading_rad if nav_est else np.nan)
-    rec.wind_truth_ned_mps.append(env[st.ENV_WIND_PAYLOAD_NED_AT:st.ENV_WIND_PAYLOAD_NED_AT + 3])
+    rec.wind_truth_ned_mps.append(frame.wind_payload_ned_mps)
     rec.wind_estimate_ned_mps.append(wind_est.wind_ned_mps if wind_est else nan3)
     rec.wind_converged.append(bool(wind_est.converged) if wind_est else False)
-    rec.brakes.append(brakes.copy())
-    rec.line_setpoints_m.append(setpoints)
-    rec.line_tension_n.append(np.asarray(s_out.tensions_n, float))
+    rec.brakes.append(frame.brakes)
+    rec.line_setpoints_m.append(setpoints if setpoints is not None else (0.0, 0.0))
+    rec.line_tension_n.append(w_out.tensions_n)
     rec.phase.append(cmd.phase if cmd else '')
 
 
 def _summary(scenario: Scenario, truth, rec: DropRecord, phases, touchdown_s, wall_s) -> dict:
-    pos = truth.position_ned_m
-    target = np.asarray(scenario.target_ne_m)
-    vel = truth.velocity_ned_mps
-    t = np.asarray(rec.t_s)
-    v = np.asarray(rec.truth_velocity_ned_mps)
-    tail = t > t[-1] - 3.0
-    track = math.atan2(v[tail, 1].mean(), v[tail, 0].mean())
-    w = scenario.wind
-    into_wind = None
-    if w.speed_mps > 0.0:
-        into_wind = _heading_diff_deg(track, math.radians(w.from_deg))
-    return {
-        'miss_m': float(np.hypot(*(pos[:2] - target))),
-        'landing_enu_m': [float(pos[1]), float(pos[0])],
-        'final_heading_to_wind_deg': into_wind,
-        'touchdown_vertical_mps': float(vel[2]),
-        'touchdown_horizontal_mps': float(np.hypot(vel[0], vel[1])),
-        'flight_time_s': float(touchdown_s),
-        'phases': [{'name': name, 'start_s': float(ts)} for ts, name, _ in phases],
-        'wall_s': float(wall_s),
-    }
+    return drop_summary(target_ne_m=scenario.target_ne_m, wind_speed_mps=scenario.wind.speed_mps,
+                        wind_from_deg=scenario.wind.from_deg, position_ned_m=truth.position_ned_m,
+                        velocity_ned_mps=truth.velocity_ned_mps, track_t_s=rec.t_s,
+                        track_velocity_ned_mps=rec.truth_velocity_ned_mps,
+                        phases=[(ts, name) for ts, name, _ in phases], touchdown_s=touchdown_s,
+                        wall_s=wall_s)

@@ -150,3 +150,21 @@ def test_no_nan_and_limits_on_random_inputs():
         assert 0.0 <= cmd.brake_sym <= cap
         assert cmd.heading_demand_rad is None or math.isfinite(cmd.heading_demand_rad)
         assert cmd.phase in PHASES and all(c.phase in PHASES for c in changes)
+
+
+def test_the_last_s_turn_leg_heads_back_to_the_line():
+    """S-turns done (nothing left to burn) 60 m right of the final line, on the leg back
+    (turning left): the heading demand points back to the line at least as steeply as the
+    cross-track law would, not parallel to the line (the energy angle is ~0 there)."""
+    along, cross = 1000.0, 60.0
+    height = MISSION.flare_height_m + along / 4.3           # a little low: no S-turn
+    state = dataclasses.replace(guidance_init(MISSION, PARAMS, 0.0), started=True,
+                                phase='final_approach', on_final_line=True,
+                                final_line_heading_rad=0.0, approach_heading_rad=0.0,
+                                s_turn_sign=-1)
+    state, cmd, _ = guidance_step(state, nav(0.0, -along, cross, height, 0.0,
+                                             v=(15.7, 0.0, 3.74)),
+                                  wind(0.0), MISSION, PARAMS, 0.0)
+    assert 'last S-turn leg' in state.status, state.status
+    lookahead = PARAMS.line_lookahead_turn_radii * PARAMS.turn_radius_m
+    assert cmd.heading_demand_rad <= -math.atan(cross / lookahead) + 1e-6
