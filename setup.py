@@ -11,6 +11,15 @@ CONSOLE_SCRIPTS = [
     'airdrop-glide = airdrop_sim.cli.glide:main',
     'airdrop-sim = airdrop_sim.cli.sim:main',
     'airdrop-batch = airdrop_sim.cli.batch:main',
+    'airdrop-graph = airdrop_gnc.cli.graph:main',
+    'airdrop-analyze = airdrop_gnc.traces.cli:main',
+    'dynamics = airdrop_gnc.nodes.dynamics_node:main',
+    'navigation = airdrop_gnc.nodes.navigation_node:main',
+    'guidance = airdrop_gnc.nodes.guidance_node:main',
+    'master_controller = airdrop_gnc.nodes.master_controller_node:main',
+    'actuator = airdrop_gnc.nodes.actuator_node:main',
+    'winch = airdrop_gnc.nodes.winch_node:main',
+    'ground_station = airdrop_gnc.nodes.ground_station_node:main',
 ]
 
 # YAML folders: (source folder, share/<pkg> subfolder).

@@ -89,6 +89,12 @@ class MessageTypes:
     Twist: Any
     TwistWithCovariance: Any
     MagneticField: Any
+    String: Any = None
+    Bool: Any = None
+    Clock: Any = None
+    KeyValue: Any = None
+    DiagnosticStatus: Any = None
+    DiagnosticArray: Any = None
 
 
 def rclpy_types() -> MessageTypes:
@@ -100,8 +106,12 @@ def rclpy_types() -> MessageTypes:
     from nav_msgs.msg import Odometry
     from sensor_msgs.msg import (FluidPressure, Imu, JointState, MagneticField, NavSatFix,
                                  NavSatStatus)
-    from std_msgs.msg import Header
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    from rosgraph_msgs.msg import Clock
+    from std_msgs.msg import Bool, Header, String
     return MessageTypes(
+        String=String, Bool=Bool, Clock=Clock, KeyValue=KeyValue,
+        DiagnosticStatus=DiagnosticStatus, DiagnosticArray=DiagnosticArray,
         Header=Header, Time=Time, Imu=Imu, NavSatFix=NavSatFix, NavSatStatus=NavSatStatus,
         FluidPressure=FluidPressure, Odometry=Odometry,
         TwistWithCovarianceStamped=TwistWithCovarianceStamped, Vector3Stamped=Vector3Stamped,
@@ -123,6 +133,10 @@ _ROSBAGS_NAMES = {
     'Twist': 'geometry_msgs/msg/Twist',
     'TwistWithCovariance': 'geometry_msgs/msg/TwistWithCovariance',
     'MagneticField': 'sensor_msgs/msg/MagneticField',
+    'String': 'std_msgs/msg/String', 'Bool': 'std_msgs/msg/Bool',
+    'Clock': 'rosgraph_msgs/msg/Clock', 'KeyValue': 'diagnostic_msgs/msg/KeyValue',
+    'DiagnosticStatus': 'diagnostic_msgs/msg/DiagnosticStatus',
+    'DiagnosticArray': 'diagnostic_msgs/msg/DiagnosticArray',
 }
 
 
@@ -590,8 +604,8 @@ class JointStateSample(NamedTuple):
     efforts: np.ndarray
 
 
-def _joint_values(name: str, values, n: int) -> np.ndarray:
-    out = _checks.array(name, [] if values is None else values)
+def _joint_values(name: str, values, n: int, finite: bool = True) -> np.ndarray:
+    out = _checks.array(name, [] if values is None else values, finite=finite)
     if out.ndim != 1 or out.size not in (0, n):
         raise ValueError(f'{name} must be empty or have one value per name ({n}), '
                          f'got shape {out.shape}')
@@ -599,8 +613,11 @@ def _joint_values(name: str, values, n: int) -> np.ndarray:
 
 
 def joint_state_msg(types: MessageTypes, t_s: float, names: Sequence[str], positions,
-                    velocities=None, efforts=None, frame_id: str = ''):
+                    velocities=None, efforts=None, frame_id: str = '', *, finite: bool = True):
     """sensor_msgs/JointState; each of positions/velocities/efforts is empty or one per name.
+
+    ``finite=False`` lets NaN through (a record whose field may be "none", or a faulty
+    command the receiver must see and refuse).
 
     Caveat (rmw_fastrtps, Jazzy): rclpy's serialised form of an *empty* float64[] carries 4
     trailing bytes that rosbags (which tolerates 3) rejects when reading a bag, so a message
@@ -615,9 +632,9 @@ def joint_state_msg(types: MessageTypes, t_s: float, names: Sequence[str], posit
     n = len(names)
     return types.JointState(
         header=_header(types, t_s, frame_id), name=names,
-        position=_joint_values('positions', positions, n),
-        velocity=_joint_values('velocities', velocities, n),
-        effort=_joint_values('efforts', efforts, n))
+        position=_joint_values('positions', positions, n, finite),
+        velocity=_joint_values('velocities', velocities, n, finite),
+        effort=_joint_values('efforts', efforts, n, finite))
 
 
 def joint_state_from_msg(msg) -> JointStateSample:

@@ -11,6 +11,8 @@ from __future__ import annotations
 import dataclasses
 import typing
 
+from rcl_interfaces.msg import ParameterDescriptor
+
 from airdrop_sim.params_io import ParameterError, from_mapping, to_mapping
 
 
@@ -48,7 +50,9 @@ def declare_dataclass_parameters(node, cls, defaults=None, prefix: str = '') -> 
     names = []
     for name, _hint, _f in _leaves(cls):
         full = prefix + name
-        node.declare_parameter(full, _default_of(base, name))
+        # dynamic typing: '150' for a float field is fine, from_mapping checks the type
+        node.declare_parameter(full, _default_of(base, name),
+                               ParameterDescriptor(dynamic_typing=True))
         names.append(full)
     return names
 

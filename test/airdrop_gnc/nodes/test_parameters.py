@@ -10,7 +10,7 @@ from rclpy.parameter import Parameter  # noqa: E402
 
 from airdrop_gnc.guidance.mission import Mission  # noqa: E402
 from airdrop_sim.hardware.steering import SteeringParams  # noqa: E402
-from airdrop_sim.nodes.parameters import (  # noqa: E402
+from airdrop_gnc.nodes.parameters import (  # noqa: E402
     declare_dataclass_parameters, read_dataclass_parameters)
 from airdrop_sim.params_io import ParameterError  # noqa: E402
 

@@ -1,0 +1,1 @@
+"""Thin rclpy nodes of the graph: each wraps one stage of the closed loop."""
