@@ -22,14 +22,8 @@ from typing import Callable, Optional, Sequence
 import numpy as np
 
 from airdrop_gnc.control.ground_command import GroundCommand
-from airdrop_gnc.navigation.samples import NavSamples
 from airdrop_sim.drop.gnc_setup import GncConfig, gnc_config
-from airdrop_sim.drop.stages.actuator import ActuatorStage
-from airdrop_sim.drop.stages.dynamics import DynamicsStage
-from airdrop_sim.drop.stages.guidance import GuidanceStage
-from airdrop_sim.drop.stages.master import MasterStage
-from airdrop_sim.drop.stages.navigation import NavigationStage
-from airdrop_sim.drop.stages.winch import WinchStage
+from airdrop_sim.drop.loop import OneProcessLoop, steering_rng  # noqa: F401 (re-export)
 from airdrop_sim.drop.summary import drop_summary
 from airdrop_sim.drop.vehicle import vehicle_figures
 from airdrop_sim.model.params import ModelParams
@@ -45,9 +39,6 @@ def default_tick_s(step_s: float) -> float:
     return max(1, round(DEFAULT_TICK_S / step_s)) * step_s
 
 
-def steering_rng(seed: int) -> np.random.Generator:
-    """The potentiometer-noise stream of the winches for a drop seed."""
-    return np.random.default_rng(np.random.SeedSequence(seed).spawn(5)[4])
 
 
 @dataclass(frozen=True)
@@ -114,73 +105,40 @@ def run_drop(params: ModelParams, scenario: Scenario, seed: int = 0, *,
     wall0 = time.perf_counter()
     cfg = config if config is not None else drop_setup(params, scenario)
     tick = default_tick_s(params.integration.step_s) if tick_s is None else tick_s
-    dynamics = DynamicsStage(params, scenario, seed, tick)
-    tick = dynamics.tick_s
-    navigation = NavigationStage(cfg.nav, cfg.wind)
-    guidance = GuidanceStage(cfg.mission, cfg.guidance, cfg.master.control_rate_hz)
-    master = MasterStage(cfg.mission, cfg.master, tick)
-    actuator = ActuatorStage(cfg.steering.drive, tick)
-    winch = WinchStage(cfg.steering, params.canopy.area_m2, tick, steering_rng(seed))
-
-    # the latest message on each link, as its subscribers see it on the next tick
-    nav_msg = wind_msg = guidance_msg = setpoint_msg = None
-    mission_msg = cfg.mission
-    uplink: list[GroundCommand] = []
-    winch_msg = winch.initial_output()
-    motor_msg = np.zeros(2)
-
+    loop = OneProcessLoop(params, scenario, seed, cfg, tick)
     pending = sorted(ground_commands, key=lambda c: c.deliver_at_s)
     events: list[tuple[float, str]] = []
     phases: list[tuple[float, str, str]] = []
     rec = DropRecord()
     next_record = 0.0
-    n_ticks = int(scenario.max_duration_s / tick)
-    frame = dynamics.start()
+    n_ticks = int(scenario.max_duration_s / loop.dynamics.tick_s)
+
+    def radio(t_s):
+        delivered = []
+        while pending and pending[0].deliver_at_s <= t_s + 1e-9:
+            delivered.append(pending.pop(0).command)
+        return delivered
 
     for k in range(n_ticks + 1):
-        t = frame.t_s
-        nav_out = navigation.on_tick(NavSamples(frame.imu, frame.gnss, frame.baro,
-                                                frame.magnetometer))
-        g_cmd, changes = guidance.on_tick(t, nav_msg, wind_msg, mission_msg)
-        phases.extend((ch.t_s, ch.phase, ch.reason) for ch in changes)
-        m_out = master.on_tick(t, guidance_msg, nav_msg, tuple(uplink))
-        a_out = actuator.on_tick(setpoint_msg, winch_msg.potentiometer_m)
-        w_out = winch.on_tick(motor_msg, frame.q_bar_pa)
-        for source in (m_out.events, a_out.events, w_out.events):
-            events.extend((t, e) for e in source)
-
-        # what this tick published
-        if nav_out.nav is not None and nav_out.nav.valid:    # only valid ones are published
-            nav_msg = nav_out.nav
-        if nav_out.wind is not None:
-            wind_msg = nav_out.wind
-        if g_cmd is not None:
-            guidance_msg = g_cmd
-        if m_out.line_pull is not None:
-            setpoint_msg = (m_out.line_pull.left_m, m_out.line_pull.right_m)
-        mission_msg = m_out.mission
-        uplink = []
-        while pending and pending[0].deliver_at_s <= t + 1e-9:
-            uplink.append(pending.pop(0).command)
-        motor_msg = a_out.commands
-        winch_msg = w_out
-
+        r = loop.tick(radio)
+        t = r.frame.t_s
+        phases.extend((ch.t_s, ch.phase, ch.reason) for ch in r.phase_changes)
+        events.extend((t, e) for e in r.events)
         if t >= next_record - 1e-9:
-            _record(rec, frame, nav_msg, wind_msg, setpoint_msg, w_out, guidance_msg)
+            _record(rec, r.frame, r.nav, r.wind, r.setpoints_m, r.winch, r.guidance)
             next_record += RECORD_PERIOD_S
-        if frame.touchdown_s is not None:
+        if r.frame.touchdown_s is not None:
             break
         if progress is not None and k % 2000 == 0:
-            progress(t, dynamics.height_m)
-        if k == n_ticks:
-            raise RuntimeError(f'no touchdown within max_duration_s = {scenario.max_duration_s} s '
-                               f'(height left {dynamics.height_m:.1f} m)')
-        frame = dynamics.advance(w_out.positions_m)
-
+            progress(t, loop.dynamics.height_m)
+    else:
+        raise RuntimeError(f'no touchdown within max_duration_s = {scenario.max_duration_s} s '
+                           f'(height left {loop.dynamics.height_m:.1f} m)')
+    frame = loop.frame
     summary = _summary(scenario, frame.truth, rec, phases, frame.touchdown_s,
                        time.perf_counter() - wall0)
-    counters = (dataclasses.asdict(navigation.counters) if navigation.counters is not None
-                else {})
+    counters = (dataclasses.asdict(loop.navigation.counters)
+                if loop.navigation.counters is not None else {})
     return DropResult(summary, rec.arrays(), tuple(events), tuple(phases), cfg, counters)
 
 
