@@ -12,13 +12,15 @@ class HealthMonitor:
     """Tracks the last heartbeat (wall time, seconds) of each expected node.
 
     A node is stale when nothing was heard from it for ``stale_after_s``; a node never
-    heard from counts from the monitor's start.
+    heard from counts from the monitor's start plus ``startup_grace_s`` (a node process
+    takes seconds to import and discover its peers).
     """
 
     expected: tuple[str, ...]
     stale_after_s: float
     started_s: float
     last_seen_s: dict = field(default_factory=dict)
+    startup_grace_s: float = 0.0
 
     def heard(self, node: str, now_s: float) -> None:
         self.last_seen_s[node] = now_s
@@ -27,7 +29,7 @@ class HealthMonitor:
         """node -> seconds since it was last heard, for every stale node."""
         out = {}
         for n in self.expected:
-            quiet = now_s - self.last_seen_s.get(n, self.started_s)
+            quiet = now_s - self.last_seen_s.get(n, self.started_s + self.startup_grace_s)
             if quiet > self.stale_after_s:
                 out[n] = quiet
         return out

@@ -39,7 +39,9 @@ class Follower:
     """One participant's inboxes and counters.
 
     ``inputs`` are the topics its step consumes.  Messages are queued per topic as they
-    arrive; ``take`` hands over exactly the ones the tick accounts for.
+    arrive; ``take`` hands over exactly the ones the tick accounts for.  ``untracked``
+    inputs (a subset of ``inputs``, published by non-participants, so no tick counts
+    them) are never waited for and hand over everything that has arrived.
     """
 
     name: str
@@ -49,6 +51,7 @@ class Follower:
     inbox: dict = field(default_factory=dict)
     tick: Tick | None = None
     last_step: int = READY_STEP
+    untracked: tuple[str, ...] = ()
 
     def __post_init__(self):
         for t in self.inputs:
@@ -72,6 +75,8 @@ class Follower:
             return {}
         out = {}
         for t in self.inputs:
+            if t in self.untracked:
+                continue
             need = self.tick.counts.get(t, 0) - self.consumed[t] - len(self.inbox[t])
             if need > 0:
                 out[t] = need
@@ -90,7 +95,8 @@ class Follower:
         batch = {}
         for t in self.inputs:
             q = self.inbox[t]
-            n = (tick.counts.get(t, 0) - self.consumed[t]) if lockstep else len(q)
+            n = ((tick.counts.get(t, 0) - self.consumed[t])
+                 if lockstep and t not in self.untracked else len(q))
             n = max(0, min(n, len(q)))
             batch[t] = [q.popleft() for _ in range(n)]
             self.consumed[t] += n

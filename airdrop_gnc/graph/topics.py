@@ -67,8 +67,8 @@ TOPICS: tuple[Topic, ...] = (
     Topic('/nav/wind', 'geometry_msgs/msg/Vector3Stamped', 'navigation', '5 Hz (GNSS)', 'map',
           'lockstep', 'wind estimate, ENU [m/s]'),
     Topic('/nav/air_data', 'sensor_msgs/msg/JointState', 'navigation', '5 Hz (GNSS)', '-',
-          'lockstep', 'names airspeed [m/s], converged [0/1], wind_east_var, wind_north_var, '
-          'wind_cross_cov [(m/s)^2], airspeed_var; values in position'),
+          'lockstep', 'names airspeed [m/s], converged [0/1], wind_north_var, wind_east_var, '
+          'wind_north_east_cov [(m/s)^2], airspeed_var; values in position'),
     Topic('/guidance/command', 'sensor_msgs/msg/JointState', 'guidance', '4 Hz', '-',
           'lockstep', 'names turn_rate_demand_enu [rad/s, + left], symmetric_brake [0-1], '
           'heading_demand_enu [rad, NaN if none], release_cluster [0/1], phase_index; '

@@ -70,7 +70,8 @@ class GraphNode(Node):
         self.declare_parameter('lockstep', True)
         self.lockstep = bool(self.get_parameter('lockstep').value)
         self.participant = participant
-        self.follower = Follower(name, tuple(inputs) + tuple(untracked))
+        self.follower = Follower(name, tuple(inputs) + tuple(untracked),
+                                 untracked=tuple(untracked))
         self.untracked = frozenset(untracked)
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.t_s = 0.0

@@ -52,7 +52,7 @@ class GroundStationNode(GraphNode):
         self.seq = 0
         self.in_flight: list[tuple[float, GroundCommand]] = []
         self.monitor = HealthMonitor(tuple(g('monitored')), float(g('stale_after_s')),
-                                     time.monotonic())
+                                     time.monotonic(), startup_grace_s=30.0)
         diag = tp.BY_NAME[tp.DIAGNOSTICS]
         self.create_subscription(message_class(diag.type), tp.DIAGNOSTICS, self._on_diagnostics,
                                  qos_for(diag))
