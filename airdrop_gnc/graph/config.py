@@ -7,7 +7,6 @@ as ``airdrop-sim`` does, so the graph and the one-process run fly the same GNC.
 from __future__ import annotations
 
 import json
-import os
 import math
 from pathlib import Path
 
@@ -55,7 +54,7 @@ def node_parameters(*, preset: str, scenario_ref: str, params: ModelParams,
                     latency_s: float = 0.3, loss_probability: float = 0.0) -> dict:
     """{node name: {parameter: value}} (nested mappings are dotted ROS parameters)."""
     tick = default_tick_s(params.integration.step_s) if tick_s is None else tick_s
-    common = {'lockstep': lockstep, 'use_sim_time': os.environ.get('AIRDROP_SIM_TIME', '1') == '1'}
+    common = {'lockstep': lockstep, 'use_sim_time': True}
     cfg = config
     nodes = {
         'dynamics': {'preset': preset, 'scenario': scenario_ref, 'seed': seed, 'tick_s': tick,
@@ -98,3 +97,18 @@ def flat_parameters(values: dict, prefix: str = '') -> dict:
         else:
             out[f'{prefix}{k}'] = v
     return out
+
+
+DEFAULT_DROP = ('gpdas', 'steady_wind', 0)
+
+
+def default_parameters() -> dict:
+    """The parameters of the installed config files: the default drop, lockstep."""
+    from airdrop_sim.drop.run import drop_setup
+    from airdrop_sim.model.presets import load_params
+    from airdrop_sim.scenario import load_scenario
+    preset, scenario_ref, seed = DEFAULT_DROP
+    params, scenario = load_params(preset), load_scenario(scenario_ref)
+    return node_parameters(preset=preset, scenario_ref=scenario_ref, params=params,
+                           scenario=scenario, config=drop_setup(params, scenario), seed=seed,
+                           lockstep=True)

@@ -7,7 +7,9 @@ paces the ticks on the steady clock and reports step jitter and missed deadlines
 
 Parameters: ``preset``, ``scenario`` (names or YAML paths), ``seed``, ``tick_s``,
 ``participants`` (the nodes the lockstep waits for), ``stale_after_s`` (wall time
-without an ack before a participant is reported stale), ``lockstep``.
+without an ack before a participant is reported stale), ``lockstep``,
+``wait_for_inputs`` (real time: start only once the winch is discovered; false to run
+the dynamics alone, e.g. to measure its jitter).
 """
 
 from __future__ import annotations
@@ -46,12 +48,14 @@ class DynamicsNode(GraphNode):
         self.declare_parameter('tick_s', 0.0)
         self.declare_parameter('participants', DEFAULT_PARTICIPANTS)
         self.declare_parameter('stale_after_s', 3.0)
+        self.declare_parameter('wait_for_inputs', True)
         g = lambda n: self.get_parameter(n).value   # noqa: E731
         self.params = load_params(g('preset'))
         self.scenario = load_scenario(g('scenario'))
         seed = int(g('seed'))
         tick = float(g('tick_s')) or default_tick_s(self.params.integration.step_s)
         self.stale_after_s = float(g('stale_after_s'))
+        self.wait_for_inputs = bool(g('wait_for_inputs'))
         self.stage = DynamicsStage(self.params, self.scenario, seed, tick)
         dz = self.scenario.drop_zone
         self.origin = geodesy.GeoOrigin.from_ground(dz.latitude_deg, dz.longitude_deg,
@@ -228,7 +232,7 @@ class DynamicsNode(GraphNode):
 
     def _realtime_loop(self) -> None:
         # start once the winch is there and every participant has had a moment to match
-        while not self.stopped and not self.discovered():
+        while not self.stopped and self.wait_for_inputs and not self.discovered():
             time.sleep(0.05)
         time.sleep(1.0)
         period = self.stage.tick_s

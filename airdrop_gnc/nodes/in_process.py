@@ -36,8 +36,10 @@ def _overrides(values: dict) -> list:
 
 
 def run_in_process(parameters: dict, domain_id: int, *, timeout_s: float = 600.0,
-                   extra_nodes=()) -> dict:
-    """Spin all nodes until the dynamics reports touchdown; returns the touchdown values.
+                   until_s: float | None = None, extra_nodes=()) -> dict:
+    """Spin all nodes until touchdown (or simulated time ``until_s``); returns the
+    dynamics' state then: ``touchdown_s``, ``t_s``, ``state`` (the 9-DoF state vector),
+    ``status`` (its diagnostic values).
 
     ``parameters`` is ``graph.config.node_parameters(...)``.  Raises TimeoutError with
     the last simulated time when the drop does not end within ``timeout_s`` wall time.
@@ -53,15 +55,15 @@ def run_in_process(parameters: dict, domain_id: int, *, timeout_s: float = 600.0
             executor.add_node(n)
         dynamics = nodes[0]
         end = time.monotonic() + timeout_s
-        while not dynamics.stage.landed:
+        while not dynamics.stage.landed and (until_s is None or dynamics.stage.t_s < until_s):
             executor.spin_once(timeout_sec=0.1)
             if time.monotonic() > end:
                 raise TimeoutError(f'no touchdown after {timeout_s} s wall '
                                    f'(sim time {dynamics.stage.t_s:.2f} s)')
         for _ in range(50):                  # let the last messages land
             executor.spin_once(timeout_sec=0.0)
-        return {'touchdown_s': dynamics.stage.touchdown_s,
-                'status': dict(dynamics._status[2]), 'nodes': {n.get_name(): n for n in nodes}}
+        return {'touchdown_s': dynamics.stage.touchdown_s, 't_s': dynamics.stage.t_s,
+                'state': dynamics.stage.x.copy(), 'status': dict(dynamics._status[2])}
     finally:
         for n in nodes:
             n.on_shutdown()

@@ -22,6 +22,7 @@ class GraphWatcher(Node):
         self.phases: list[tuple[float, str]] = []
         self.stale: dict = {}
         self.errors: list[str] = []
+        self.status: dict = {}          # node -> values of its latest heartbeat
         self.t_s = 0.0
         self.first_clock_wall: float | None = None
         self.touchdown_wall: float | None = None
@@ -38,6 +39,8 @@ class GraphWatcher(Node):
         for s in msg.status:
             values = {kv.key: kv.value for kv in s.values}
             level = gm.diagnostic_level(s)
+            if 'heartbeat' in values:
+                self.status[s.name] = values
             if s.name == 'dynamics' and s.message == 'touchdown' and self.touchdown is None:
                 self.touchdown = values
                 self.touchdown_wall = time.monotonic()

@@ -1,0 +1,39 @@
+"""All nodes in one executor under a private rclpy context and domain id.
+
+One executor serialises every callback of seven nodes, so it runs far slower than real
+time here; the test flies the first seconds of the short_hop drop and checks the state
+against the one-process loop at the same tick.
+"""
+
+import os
+
+import numpy as np
+
+from airdrop_gnc.graph.config import node_parameters
+from airdrop_gnc.nodes.in_process import run_in_process
+from airdrop_sim.drop.run import default_tick_s, drop_setup
+from airdrop_sim.drop.loop import OneProcessLoop
+from airdrop_sim.model.presets import load_params
+from airdrop_sim.scenario import load_scenario
+
+UNTIL_S = 2.0
+
+
+def _loop_state(params, scenario, cfg, until_s):
+    """The one-process loop stopped at ``until_s``."""
+    loop = OneProcessLoop(params, scenario, 0, cfg, default_tick_s(params.integration.step_s))
+    while loop.tick().frame.t_s < until_s - 1e-9:
+        pass
+    return loop.frame.t_s, loop.dynamics.x.copy()
+
+
+def test_all_nodes_in_one_executor_fly_the_one_process_loop():
+    params, scenario = load_params('snowflake'), load_scenario('short_hop')
+    cfg = drop_setup(params, scenario)
+    parameters = node_parameters(preset='snowflake', scenario_ref='short_hop', params=params,
+                                 scenario=scenario, config=cfg, seed=0, lockstep=True)
+    domain = (int(os.environ.get('ROS_DOMAIN_ID', '9')) + 101) % 200 + 1
+    out = run_in_process(parameters, domain, until_s=UNTIL_S, timeout_s=300)
+    t, x = _loop_state(params, scenario, cfg, out['t_s'])
+    assert t == out['t_s']
+    assert np.max(np.abs(out['state'] - x)) < 1e-6, np.abs(out['state'] - x)
