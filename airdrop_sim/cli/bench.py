@@ -26,6 +26,9 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument('--preset', default=DEFAULT_PRESET)
     ap.add_argument('--duration-s', type=float, default=600.0)
     ap.add_argument('--json', action='store_true')
+    ap.add_argument('--graph', action='store_true',
+                    help='also time the node graph: lockstep speed, real-time jitter at a '
+                         '1 kHz step, DDS hop latency (starts processes, ~2 minutes)')
     return ap
 
 
@@ -81,6 +84,10 @@ def main(argv=None) -> int:
             if int(t) % 100 == 0:
                 print(f'  simulated {t:.0f} s', file=sys.stderr)
         result = measure(args.preset, args.duration_s, None if args.json else progress)
+        if args.graph:
+            from airdrop_gnc.graph.bench import measure_graph
+            result.update(measure_graph(None if args.json else
+                                        lambda what: print(f'  {what}', file=sys.stderr)))
         if args.json:
             print_json(result)
         else:
