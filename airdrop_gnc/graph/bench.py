@@ -13,7 +13,8 @@ __all__ = ['measure_graph']
 
 
 def _realtime_jitter(env: dict, seconds: float, tick_s: float) -> dict:
-    """The dynamics alone in real time at ``tick_s`` (physics at the same step)."""
+    """The dynamics alone in real time at ``tick_s`` (physics at the same step), its
+    frames published every 10 ms."""
     import rclpy
 
     from airdrop_gnc.graph.processes import NodeProcess, stop_all
@@ -26,7 +27,8 @@ def _realtime_jitter(env: dict, seconds: float, tick_s: float) -> dict:
     (run_dir / 'preset.yaml').write_text(yaml.safe_dump(preset))
     params = {'dynamics': {'ros__parameters': {
         'preset': str(run_dir / 'preset.yaml'), 'scenario': 'steady_wind', 'tick_s': tick_s,
-        'lockstep': False, 'wait_for_inputs': False, 'use_sim_time': True}}}
+        'lockstep': False, 'wait_for_inputs': False, 'use_sim_time': True,
+        'publish_period_s': 0.01}}}
     (run_dir / 'dynamics.yaml').write_text(yaml.safe_dump(params))
     rclpy.init(domain_id=int(env['ROS_DOMAIN_ID']))
     proc = NodeProcess('dynamics', run_dir / 'dynamics.yaml', env, run_dir / 'dynamics.log')

@@ -9,7 +9,9 @@ Parameters: ``preset``, ``scenario`` (names or YAML paths), ``seed``, ``tick_s``
 ``participants`` (the nodes the lockstep waits for), ``stale_after_s`` (wall time
 without an ack before a participant is reported stale), ``lockstep``,
 ``wait_for_inputs`` (real time: start only once the winch is discovered; false to run
-the dynamics alone, e.g. to measure its jitter).
+the dynamics alone, e.g. to measure its jitter), ``publish_period_s`` (real time: step
+the physics every tick but publish the frames, with every sensor sample, at this period;
+0 = every tick).
 """
 
 from __future__ import annotations
@@ -49,6 +51,7 @@ class DynamicsNode(GraphNode):
         self.declare_parameter('participants', DEFAULT_PARTICIPANTS)
         self.declare_parameter('stale_after_s', 3.0)
         self.declare_parameter('wait_for_inputs', True)
+        self.declare_parameter('publish_period_s', 0.0)
         g = lambda n: self.get_parameter(n).value   # noqa: E731
         self.params = load_params(g('preset'))
         self.scenario = load_scenario(g('scenario'))
@@ -56,6 +59,9 @@ class DynamicsNode(GraphNode):
         tick = float(g('tick_s')) or default_tick_s(self.params.integration.step_s)
         self.stale_after_s = float(g('stale_after_s'))
         self.wait_for_inputs = bool(g('wait_for_inputs'))
+        self.publish_period_s = float(g('publish_period_s'))
+        if not 0.0 <= self.publish_period_s <= 1.0:
+            raise ValueError(f'publish_period_s must be in [0, 1] s, got {self.publish_period_s}')
         self.stage = DynamicsStage(self.params, self.scenario, seed, tick)
         dz = self.scenario.drop_zone
         self.origin = geodesy.GeoOrigin.from_ground(dz.latitude_deg, dz.longitude_deg,
@@ -130,14 +136,17 @@ class DynamicsNode(GraphNode):
                 self.report('error', f'dynamics stopped at {self.stage.t_s:.3f} s: {err}')
                 self.stage.touchdown_s = self.stage.touchdown_s or math.nan
 
-    def _advance(self) -> None:
+    def _advance(self, publish: bool = True):
         if not self.lockstep:       # real time: the latest line positions that arrived
             q = self.own.inbox[LINES]
             while q:
                 self.step(Tick(READY_STEP, self.t_s, {}), {LINES: [q.popleft()]})
         with self.lock:
             lines = self.lines_m.copy()
-        self._publish_frame(self.stage.advance(lines))
+        frame = self.stage.advance(lines)
+        if publish:
+            self._publish_frame(frame)
+        return frame
 
     # ------------------------------------------------------------------ outputs
 
@@ -236,6 +245,8 @@ class DynamicsNode(GraphNode):
             time.sleep(0.05)
         time.sleep(1.0)
         period = self.stage.tick_s
+        every = max(1, round(self.publish_period_s / period))
+        held = []
         self._publish_frame(self.stage.start())
         t0 = time.monotonic()
         k = 0
@@ -253,7 +264,10 @@ class DynamicsNode(GraphNode):
             if late_ms > period * 1e3:
                 self.missed += 1
             try:
-                self._advance()
+                held.append(self._advance(publish=False))
+                if len(held) >= every or self.stage.landed:
+                    self._publish_frame(_merged(held))
+                    held = []
             except Exception as err:
                 self.report('error', f'dynamics stopped at {self.stage.t_s:.3f} s: {err}')
                 return
@@ -266,6 +280,16 @@ class DynamicsNode(GraphNode):
 
     def on_shutdown(self) -> None:
         self.stopped = True
+
+
+def _merged(frames):
+    """One frame holding the sensor readings of several ticks and the last truth."""
+    import dataclasses
+    last = frames[-1]
+    if len(frames) == 1:
+        return last
+    return dataclasses.replace(last, **{kind: tuple(s for f in frames for s in getattr(f, kind))
+                                        for kind in ('imu', 'gnss', 'baro', 'magnetometer')})
 
 
 def _pair(sigma) -> tuple[float, float]:
