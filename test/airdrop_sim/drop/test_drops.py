@@ -145,9 +145,12 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
     assert 'release.height_m' in capsys.readouterr().err
 
 
-@pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not yet accurate: seeds '
-                   '0-9 missed 204, 719, 256, 12, 299, 586, 516, 9, 464, 206 m (median '
-                   '~280 m): the wind estimate errs by 4-7 m/s on the final leg')
+@pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not yet accurate: before '
+                   'the loop took on the graph\'s transport delays seeds 0-9 missed 204, '
+                   '719, 256, 21, 299, 586, 516, 9, 464, 206 m (median ~277 m): guidance '
+                   'plans in still air until the wind estimate converges (~95 s), then '
+                   'captures the final line far too high or low, and the brake has almost '
+                   'no glide authority, so it overflies the target or lands short')
 @pytest.mark.slow
 def test_turbulent_batch_median_within_25_m():
     misses = [run_drop(load_params('gpdas'), load_scenario('turbulent'), seed).summary['miss_m']
