@@ -20,6 +20,7 @@ CONSOLE_SCRIPTS = [
     'actuator = airdrop_gnc.nodes.actuator_node:main',
     'winch = airdrop_gnc.nodes.winch_node:main',
     'ground_station = airdrop_gnc.nodes.ground_station_node:main',
+    'recorder = airdrop_gnc.nodes.recorder_node:main',
 ]
 
 # YAML folders: (source folder, share/<pkg> subfolder).

@@ -60,11 +60,13 @@ class GraphNode(Node):
         outputs: topics the node publishes (default: those the table gives it).
         participant: takes part in the lockstep handshake (acks steps).
         leader: issues the ticks (the dynamics) instead of listening to them.
+        raw: inputs arrive as serialised CDR bytes (the recorder).
         node_kwargs: passed to ``rclpy.node.Node`` (``context``, ``parameter_overrides``).
     """
 
     def __init__(self, name: str, inputs=(), *, untracked=(), outputs=None,
-                 participant: bool = True, leader: bool = False, **node_kwargs):
+                 participant: bool = True, leader: bool = False, raw: bool = False,
+                 **node_kwargs):
         super().__init__(name, **node_kwargs)
         self.types = rclpy_types()
         self.declare_parameter('lockstep', True)
@@ -89,7 +91,7 @@ class GraphNode(Node):
         for topic in self.follower.inputs:
             t = tp.BY_NAME[topic]
             self._subs[topic] = self.create_subscription(
-                message_class(t.type), topic, self._input_callback(topic), qos_for(t))
+                message_class(t.type), topic, self._input_callback(topic), qos_for(t), raw=raw)
         self._tick_sub = None
         if leader:
             t = tp.BY_NAME[tp.LOCKSTEP_TICK]

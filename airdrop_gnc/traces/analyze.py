@@ -170,7 +170,7 @@ def drop_summary(truth_t_s, truth_position_ned_m, truth_velocity_ned_mps, *,
         else:
             start, name = ph
             out_phases.append({'name': str(name), 'start_s': float(start)})
-    return {
+    out = {
         'miss_m': miss,
         'landing_enu_m': [float(p[1]), float(p[0])],
         'final_heading_to_wind_deg': into_wind,
@@ -181,6 +181,18 @@ def drop_summary(truth_t_s, truth_position_ned_m, truth_velocity_ned_mps, *,
         'phases': out_phases,
         'landed': td is not None,
     }
+    # the dynamics' own touchdown figures (its truth at the touchdown instant, exact)
+    # over the ones rebuilt from the recorded, ENU-converted truth samples
+    exact = {k: record.get(k) for k in ('landing_east_m', 'landing_north_m', 'miss_m',
+                                        'touchdown_vertical_mps', 'touchdown_horizontal_mps')}
+    if all(v is not None for v in exact.values()) and target_ne_m is not None:
+        out['landing_enu_m'] = [exact['landing_east_m'], exact['landing_north_m']]
+        out['touchdown_vertical_mps'] = exact['touchdown_vertical_mps']
+        out['touchdown_horizontal_mps'] = exact['touchdown_horizontal_mps']
+        target = np.asarray(target_ne_m, dtype=float)
+        out['miss_m'] = float(np.hypot(exact['landing_north_m'] - target[0],
+                                       exact['landing_east_m'] - target[1]))
+    return out
 
 
 def _nearest(t_ref: np.ndarray, t_query: np.ndarray) -> np.ndarray:
