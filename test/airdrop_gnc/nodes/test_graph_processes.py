@@ -193,11 +193,13 @@ def test_rates_and_frames(observed):
     # this probe may miss some, so only its order and end are checked
     clock = np.array([m.clock.sec + 1e-9 * m.clock.nanosec for m in observed['msgs']['/clock']])
     assert np.all(np.diff(clock) > 0.0) and clock[-1] == pytest.approx(flight, abs=1e-6)
+    # the publishers' rate from the stamp spacing: under load this probe, not a lockstep
+    # participant, may lose samples a reliable keep-last writer has already dropped
     for name, hz in RATES_HZ.items():
         stamps = np.array([_t(m) for m in observed['msgs'][name]])
         inside = stamps[(stamps > 5.0) & (stamps < flight - 1.0)]
-        rate = (len(inside) - 1) / (inside[-1] - inside[0])
-        assert rate == pytest.approx(hz, rel=0.03), name
+        assert len(inside) > 0.5 * hz * (flight - 6.0), f'{name}: most messages missing'
+        assert 1.0 / np.median(np.diff(inside)) == pytest.approx(hz, rel=0.01), name
         assert np.all(np.diff(stamps) >= -1e-9), f'{name}: stamps go back'
     for name, frame in FRAMES.items():
         assert {m.header.frame_id for m in observed['msgs'][name]} == {frame}, name
