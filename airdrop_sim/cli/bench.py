@@ -85,7 +85,7 @@ def main(argv=None) -> int:
                 print(f'  simulated {t:.0f} s', file=sys.stderr)
         result = measure(args.preset, args.duration_s, None if args.json else progress)
         if args.graph:
-            from airdrop_gnc.graph.bench import measure_graph
+            from airdrop_gnc.nodes.graph_bench import measure_graph
             result.update(measure_graph(None if args.json else
                                         lambda what: print(f'  {what}', file=sys.stderr)))
         if args.json:

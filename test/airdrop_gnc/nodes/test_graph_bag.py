@@ -22,7 +22,7 @@ def _domain() -> int:
 
 @pytest.fixture(scope='module')
 def recorded(tmp_path_factory):
-    from airdrop_gnc.cli.graph import run_graph
+    from airdrop_gnc.nodes.graph_runner import run_graph
     bag = tmp_path_factory.mktemp('bag') / 'drop'
     summary = run_graph(preset='snowflake', scenario_ref='short_hop', seed=0, mode='lockstep',
                         bag=str(bag), run_dir=tmp_path_factory.mktemp('run'), timeout_s=600,
@@ -64,7 +64,7 @@ def test_every_message_of_the_drop_is_in_the_bag(recorded):
 
 
 def test_an_existing_bag_path_is_refused(tmp_path):
-    from airdrop_gnc.cli.graph import run_graph
+    from airdrop_gnc.nodes.graph_runner import run_graph
     existing = tmp_path / 'drop'
     existing.mkdir()
     (existing / 'keep.txt').write_text('mine')

@@ -38,7 +38,7 @@ def sim_summary():
 
 @pytest.fixture(scope='module')
 def graph_runs(tmp_path_factory):
-    from airdrop_gnc.cli.graph import run_graph
+    from airdrop_gnc.nodes.graph_runner import run_graph
     runs = []
     for k in (1, 2):
         runs.append(run_graph(preset=PRESET, scenario_ref=SCENARIO, seed=0, mode='lockstep',

@@ -61,7 +61,7 @@ def _serve(role: str, count: int) -> int:
 
 def measure_hop_latency_us(env: dict, count: int = 1000) -> tuple[float, float]:
     """(median, p99) one-way latency [us] between two processes, half the round trip."""
-    cmd = [sys.executable, '-m', 'airdrop_gnc.graph.ping']
+    cmd = [sys.executable, '-m', 'airdrop_gnc.nodes.hop_latency']
     pong = subprocess.Popen(cmd + ['pong', str(count)], env=env, stdout=subprocess.DEVNULL)
     try:
         res = subprocess.run(cmd + ['ping', str(count)], env=env, capture_output=True, text=True,

@@ -54,8 +54,8 @@ def _realtime_jitter(env: dict, seconds: float, tick_s: float) -> dict:
 
 
 def measure_graph(progress=None) -> dict:
-    from airdrop_gnc.cli.graph import run_graph
-    from airdrop_gnc.graph.ping import measure_hop_latency_us
+    from airdrop_gnc.nodes.graph_runner import run_graph
+    from airdrop_gnc.nodes.hop_latency import measure_hop_latency_us
     from airdrop_gnc.graph.processes import graph_environment
     out = {}
     env = graph_environment()
