@@ -13,6 +13,7 @@ CONSOLE_SCRIPTS = [
     'airdrop-batch = airdrop_sim.cli.batch:main',
     'airdrop-graph = airdrop_gnc.cli.graph:main',
     'airdrop-analyze = airdrop_gnc.traces.cli:main',
+    'airdrop-replay = airdrop_gnc.cli.replay:main',
     'dynamics = airdrop_gnc.nodes.dynamics_node:main',
     'navigation = airdrop_gnc.nodes.navigation_node:main',
     'guidance = airdrop_gnc.nodes.guidance_node:main',
@@ -21,6 +22,7 @@ CONSOLE_SCRIPTS = [
     'winch = airdrop_gnc.nodes.winch_node:main',
     'ground_station = airdrop_gnc.nodes.ground_station_node:main',
     'recorder = airdrop_gnc.nodes.recorder_node:main',
+    'player = airdrop_gnc.nodes.player_node:main',
 ]
 
 # YAML folders: (source folder, share/<pkg> subfolder).

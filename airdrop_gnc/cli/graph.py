@@ -24,6 +24,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--mode', choices=('lockstep', 'realtime'), default='lockstep')
     ap.add_argument('--bag', metavar='DIR', help='record the drop into this (new) bag')
+    ap.add_argument('--bag-storage', choices=('mcap', 'sqlite3'), default='mcap',
+                    help='storage of --bag (default mcap)')
     ap.add_argument('--command', action='append', default=[], metavar='JSON',
                     help='a scheduled ground command, e.g. \'{"at_s": 60, "kind": '
                          '"new_target", "target_enu_m": [100, 50]}\' (repeatable)')
@@ -45,7 +47,8 @@ def main(argv=None) -> int:
                 print(f'  sim time {t_s:7.1f} s', file=sys.stderr)
         from airdrop_gnc.nodes.graph_runner import run_graph
         s = run_graph(preset=args.preset, scenario_ref=args.scenario, seed=args.seed,
-                      mode=args.mode, bag=args.bag, commands=args.command,
+                      mode=args.mode, bag=args.bag, bag_storage=args.bag_storage,
+                      commands=args.command,
                       run_dir=args.run_dir, timeout_s=args.timeout_s, progress=progress)
         if args.json:
             print_json(s)

@@ -48,13 +48,20 @@ def graph_environment(domain_id: int | None = None) -> dict:
 
 
 class NodeProcess:
-    """One node as a child process; its output goes to ``log_path``."""
+    """One node as a child process; its output goes to ``log_path``.
 
-    def __init__(self, name: str, params_file: Path, env: dict, log_path: Path):
+    ``program`` is the executable when it differs from the node's name (a second
+    recorder, say): the node is then renamed with ``-r __node:=name``.
+    """
+
+    def __init__(self, name: str, params_file: Path, env: dict, log_path: Path,
+                 program: str | None = None):
         self.name = name
         self.log_path = Path(log_path)
         self._log = open(self.log_path, 'w')
-        cmd = executable(name) + ['--ros-args', '--params-file', str(params_file)]
+        rename = ['-r', f'__node:={name}'] if program and program != name else []
+        cmd = (executable(program or name) + ['--ros-args'] + rename
+               + ['--params-file', str(params_file)])
         self.command = cmd
         self.proc = subprocess.Popen(cmd, env=env, stdout=self._log, stderr=subprocess.STDOUT,
                                      start_new_session=True)

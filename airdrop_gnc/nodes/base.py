@@ -72,9 +72,7 @@ class GraphNode(Node):
         self.declare_parameter('lockstep', True)
         self.lockstep = bool(self.get_parameter('lockstep').value)
         self.participant = participant
-        self.follower = Follower(name, tuple(inputs) + tuple(untracked),
-                                 untracked=tuple(untracked))
-        self.untracked = frozenset(untracked)
+        self._raw = raw
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.t_s = 0.0
         self.stopped = False
@@ -88,10 +86,7 @@ class GraphNode(Node):
                 self._pubs[topic] = self.create_publisher(message_class(t.type), topic,
                                                           qos_for(t))
         self._subs = {}
-        for topic in self.follower.inputs:
-            t = tp.BY_NAME[topic]
-            self._subs[topic] = self.create_subscription(
-                message_class(t.type), topic, self._input_callback(topic), qos_for(t), raw=raw)
+        self.set_inputs(inputs, untracked)
         self._tick_sub = None
         if leader:
             t = tp.BY_NAME[tp.LOCKSTEP_TICK]
@@ -104,6 +99,22 @@ class GraphNode(Node):
         if self.participant and self.lockstep:
             self._ready_timer = self.create_timer(READY_PERIOD_S, self._announce_ready,
                                                   clock=self.steady)
+
+    def set_inputs(self, inputs, untracked=()) -> None:
+        """Subscribe to the topics ``step`` consumes (replacing any earlier choice; for a
+        node whose inputs depend on its parameters, before the first tick)."""
+        for sub in self._subs.values():
+            self.destroy_subscription(sub)
+        self._subs = {}
+        published = self.follower.published if hasattr(self, 'follower') else {}
+        self.follower = Follower(self.get_name(), tuple(inputs) + tuple(untracked),
+                                 published=published, untracked=tuple(untracked))
+        self.untracked = frozenset(untracked)
+        for topic in self.follower.inputs:
+            t = tp.BY_NAME[topic]
+            self._subs[topic] = self.create_subscription(
+                message_class(t.type), topic, self._input_callback(topic), qos_for(t),
+                raw=self._raw)
 
     # ------------------------------------------------------------------ publishing
 

@@ -16,11 +16,17 @@ __all__ = ['run_graph']
 
 
 def run_graph(*, preset: str, scenario_ref: str, seed: int = 0, mode: str = 'lockstep',
-              bag: str | None = None, commands=(), run_dir: Path | None = None,
-              timeout_s: float = 3600.0, domain_id: int | None = None,
-              progress=None) -> dict:
+              bag: str | None = None, bag_storage: str = 'mcap', more_bags=(),
+              commands=(), run_dir: Path | None = None, timeout_s: float = 3600.0,
+              domain_id: int | None = None, progress=None, on_clock=None) -> dict:
     """Run one drop on the process graph; returns the summary (raises RuntimeError with
-    the failing node's log tail when the graph does not land)."""
+    the failing node's log tail when the graph does not land).
+
+    ``bag`` records the drop (``bag_storage`` mcap or sqlite3); ``more_bags`` are further
+    (path, storage) recordings of the same drop, one more recorder each.  ``on_clock``
+    is called with (the `GraphWatcher`, {node name: NodeProcess}) after each spin of the
+    watcher (a test's hook: kill a node at a given sim time).
+    """
     import rclpy
 
     from airdrop_gnc.graph.config import NODES, node_parameters, write_params_files
@@ -33,17 +39,19 @@ def run_graph(*, preset: str, scenario_ref: str, seed: int = 0, mode: str = 'loc
     params = load_params(preset)
     scenario = load_scenario(scenario_ref)
     config = drop_setup(params, scenario)
-    names = list(NODES) + (['recorder'] if bag else [])
+    bags = ([(bag, bag_storage)] if bag else []) + [tuple(b) for b in more_bags]
+    recorders = [f'recorder_{k + 1}' if k else 'recorder' for k in range(len(bags))]
+    names = list(NODES) + recorders
     participants = [n for n in names if n != 'dynamics']
     parameters = node_parameters(preset=preset, scenario_ref=scenario_ref, params=params,
                                  scenario=scenario, config=config, seed=seed,
                                  lockstep=(mode == 'lockstep'), participants=participants,
                                  schedule=[json.loads(c) for c in commands])
-    if bag:
-        if Path(bag).exists():
-            raise ValueError(f'--bag {bag}: exists; a bag is never overwritten')
-        parameters['recorder'] = {'lockstep': mode == 'lockstep', 'use_sim_time': True,
-                                  'path': str(Path(bag).resolve())}
+    for name, (path, storage) in zip(recorders, bags):
+        if Path(path).exists():
+            raise ValueError(f'--bag {path}: exists; a bag is never overwritten')
+        parameters[name] = {'lockstep': mode == 'lockstep', 'use_sim_time': True,
+                            'path': str(Path(path).resolve()), 'storage': storage}
     run_dir = Path(run_dir or tempfile.mkdtemp(prefix='airdrop-graph-'))
     files = write_params_files(parameters, run_dir)
     env = graph_environment(domain_id)
@@ -51,11 +59,14 @@ def run_graph(*, preset: str, scenario_ref: str, seed: int = 0, mode: str = 'loc
     procs = []
     try:
         watcher = GraphWatcher()
-        procs = [NodeProcess(n, files[n], env, run_dir / f'{n}.log') for n in names]
+        procs = [NodeProcess(n, files[n], env, run_dir / f'{n}.log',
+                             program='recorder' if n in recorders else None) for n in names]
         end = time.monotonic() + timeout_s
         last_report = time.monotonic()
         while watcher.touchdown is None:
             rclpy.spin_once(watcher, timeout_sec=0.2)
+            if on_clock is not None:
+                on_clock(watcher, {p.name: p for p in procs})
             dead = [p for p in procs if not p.alive()]
             if dead:
                 raise RuntimeError(f'node {dead[0].name} exited with {dead[0].proc.returncode}:\n'

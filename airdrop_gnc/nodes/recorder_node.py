@@ -19,11 +19,7 @@ OPERATOR = '/ground/operator'
 
 class RecorderNode(GraphNode):
     def __init__(self, **node_kwargs):
-        # subscribed to the whole table (the lockstep then waits for all of it); the
-        # ``topics`` parameter chooses what goes into the bag
-        everything = [n for n, _, _ in topics_from_table()]
-        super().__init__('recorder', inputs=[n for n in everything if n != OPERATOR],
-                         untracked=[OPERATOR], outputs=[], raw=True, **node_kwargs)
+        super().__init__('recorder', outputs=[], raw=True, **node_kwargs)
         self.declare_parameter('path', '')
         self.declare_parameter('storage', 'mcap')
         self.declare_parameter('segment_s', 1.0)
@@ -37,9 +33,13 @@ class RecorderNode(GraphNode):
             raise ValueError(f'storage must be mcap or sqlite3, got {storage!r}')
         if not 0.0 < segment_s <= 60.0:
             raise ValueError(f'segment_s must be in (0, 60] s, got {segment_s}')
-        chosen = [n for n in self.get_parameter('topics').value if n] or None
-        table = topics_from_table(chosen)
-        self.chosen = {n for n, _, _ in table}
+        table = topics_from_table([n for n in self.get_parameter('topics').value if n] or None)
+        names = [n for n, _, _ in table]
+        # in lockstep the graph waits for every subscribed topic: the whole table by
+        # default, only the chosen ones when ``topics`` is given
+        self.set_inputs([n for n in names if n != OPERATOR],
+                        untracked=[OPERATOR] if OPERATOR in names else [])
+        self.chosen = set(names)
         self.bag = SegmentedBagWriter(path, table, storage=storage, segment_s=segment_s).open()
         self.written = 0
         self.set_status('ok', f'recording {len(table)} topics into {path}')
