@@ -23,24 +23,12 @@ def _domain() -> int:
     return (int(os.environ.get('ROS_DOMAIN_ID', '5')) + 131) % 200 + 1
 
 
-PRESET, SCENARIO = 'snowflake', 'short_hop'
+PRESET, SCENARIO = 'snowflake', 'short_hop'     # as the conftest's recorded_drop
 
 
 @pytest.fixture(scope='module')
-def recorded_both(tmp_path_factory):
-    """One drop recorded twice at once: mcap (the default) and sqlite3."""
-    from airdrop_gnc.nodes.graph_runner import run_graph
-    bags = tmp_path_factory.mktemp('bag')
-    summary = run_graph(preset=PRESET, scenario_ref=SCENARIO, seed=0, mode='lockstep',
-                        bag=str(bags / 'drop'), more_bags=[(str(bags / 'drop_sqlite'), 'sqlite3')],
-                        run_dir=tmp_path_factory.mktemp('run'), timeout_s=600,
-                        domain_id=_domain())
-    return summary, bags / 'drop', bags / 'drop_sqlite'
-
-
-@pytest.fixture(scope='module')
-def recorded(recorded_both):
-    summary, mcap, _ = recorded_both
+def recorded(recorded_drop):
+    summary, mcap, _ = recorded_drop
     return summary, mcap
 
 
@@ -87,12 +75,12 @@ def test_an_existing_bag_path_is_refused(tmp_path):
     assert (existing / 'keep.txt').read_text() == 'mine'
 
 
-def test_the_sqlite3_and_mcap_bags_of_the_drop_hold_the_same_messages(recorded_both):
+def test_the_sqlite3_and_mcap_bags_of_the_drop_hold_the_same_messages(recorded_drop):
     from collections import Counter
 
     from airdrop_gnc.traces.compare import canonical_cdr
     from airdrop_gnc.traces.reader import open_bag
-    _, mcap_path, sqlite_path = recorded_both
+    _, mcap_path, sqlite_path = recorded_drop
     with open_bag(mcap_path) as mcap, open_bag(sqlite_path) as sqlite:
         assert sqlite.complete and list(sqlite_path.glob('*.db3'))
         assert not list(sqlite_path.glob('*.mcap'))
@@ -101,10 +89,13 @@ def test_the_sqlite3_and_mcap_bags_of_the_drop_hold_the_same_messages(recorded_b
         last_ns = max(mcap.stamps_ns('/clock'))
 
         def messages(bag):
-            # content compared with zeroed CDR padding (see canonical_cdr)
+            # Both recorders get the same wire bytes of another node's message, but a
+            # recorder's own /diagnostics reach it serialised apart, with other stale
+            # CDR padding: that topic is compared as content (see canonical_cdr)
             out = {}
             for topic, t_ns, raw in bag.raw_messages():
-                out.setdefault(topic, Counter())[(t_ns, canonical_cdr(bag, topic, raw))] += 1
+                msg = canonical_cdr(bag, topic, raw) if topic == tp.DIAGNOSTICS else bytes(raw)
+                out.setdefault(topic, Counter())[(t_ns, msg)] += 1
             return out
         a, b = messages(mcap), messages(sqlite)
     assert set(a) == set(b)

@@ -37,14 +37,10 @@ def sim_summary():
 
 
 @pytest.fixture(scope='module')
-def graph_runs(tmp_path_factory):
-    from airdrop_gnc.nodes.graph_runner import run_graph
-    runs = []
-    for k in (1, 2):
-        runs.append(run_graph(preset=PRESET, scenario_ref=SCENARIO, seed=0, mode='lockstep',
-                              run_dir=tmp_path_factory.mktemp(f'graph{k}'), timeout_s=600,
-                              domain_id=_domain(k)))
-    return runs
+def graph_runs(plain_drop, recorded_drop):
+    """Two lockstep runs of the same drop, the second with two recorders taking part
+    (see conftest.py)."""
+    return [plain_drop, recorded_drop[0]]
 
 
 def test_lockstep_graph_repeats_to_the_centimetre(graph_runs):
