@@ -1,7 +1,7 @@
 dynamics:
   ros__parameters:
     lockstep: true
-    use_sim_time: true
+    use_sim_time: false
     preset: gpdas
     scenario: steady_wind
     seed: 0

@@ -73,6 +73,8 @@ def node_parameters(*, preset: str, scenario_ref: str, params: ModelParams,
                            'schedule': [json.dumps(s) for s in schedule] or [''],
                            'stale_after_s': 3.0},
     }
+    # the dynamics publishes /clock: on sim time it would also listen to its own clock
+    nodes['dynamics']['use_sim_time'] = False
     return {name: _ros_values(dict(common, **values)) for name, values in nodes.items()}
 
 

@@ -27,7 +27,7 @@ def _realtime_jitter(env: dict, seconds: float, tick_s: float) -> dict:
     (run_dir / 'preset.yaml').write_text(yaml.safe_dump(preset))
     params = {'dynamics': {'ros__parameters': {
         'preset': str(run_dir / 'preset.yaml'), 'scenario': 'steady_wind', 'tick_s': tick_s,
-        'lockstep': False, 'wait_for_inputs': False, 'use_sim_time': True,
+        'lockstep': False, 'wait_for_inputs': False, 'use_sim_time': False,
         'publish_period_s': 0.01}}}
     (run_dir / 'dynamics.yaml').write_text(yaml.safe_dump(params))
     rclpy.init(domain_id=int(env['ROS_DOMAIN_ID']))

@@ -78,9 +78,10 @@ def test_every_node_and_every_value_is_plain_yaml(parameters):
 def test_common_and_node_specific_values(parameters, setup):
     params, scenario, config = setup
     tick = default_tick_s(params.integration.step_s)
-    for values in parameters.values():
+    for name, values in parameters.items():
         assert values['lockstep'] is True
-        assert values['use_sim_time'] is True
+        # every node runs on /clock but the one that publishes it
+        assert values['use_sim_time'] is (name != 'dynamics')
     dyn = parameters['dynamics']
     assert dyn['preset'] == 'gpdas' and dyn['scenario'] == 'calm' and dyn['seed'] == 7
     assert dyn['tick_s'] == tick
@@ -102,7 +103,8 @@ def test_empty_schedule_and_options(setup):
     assert p['ground_station']['loss_probability'] == 0.25
     assert p['dynamics']['participants'] == ['navigation']
     assert all(v['tick_s'] == 0.05 for k, v in p.items() if 'tick_s' in v)
-    assert all(v['lockstep'] is False and v['use_sim_time'] is True for v in p.values())
+    assert all(v['lockstep'] is False and v['use_sim_time'] is (k != 'dynamics')
+               for k, v in p.items())
 
 
 def test_params_files_reload(parameters, tmp_path):

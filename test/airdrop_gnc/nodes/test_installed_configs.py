@@ -15,4 +15,4 @@ def test_installed_configs_are_up_to_date(tmp_path):
         installed = yaml.safe_load((CONFIG / f'{name}.yaml').read_text())
         assert installed == yaml.safe_load(fresh[name].read_text()), (
             f'{name}.yaml is stale: run python tools/make_configs.py')
-        assert installed[name]['ros__parameters']['use_sim_time'] is True
+        assert installed[name]['ros__parameters']['use_sim_time'] is (name != 'dynamics')
