@@ -11,7 +11,9 @@ without an ack before a participant is reported stale), ``lockstep``,
 ``wait_for_inputs`` (real time: start only once the winch is discovered; false to run
 the dynamics alone, e.g. to measure its jitter), ``publish_period_s`` (real time: step
 the physics every tick but publish the frames, with every sensor sample, at this period;
-0 = every tick).
+0 = every tick).  In real time a frame's messages are not published in one burst, which
+would make the next step late: they queue and go out in order in the slack after the
+following steps (``airdrop_gnc.graph.publish_queue``); touchdown and a stop send all.
 """
 
 from __future__ import annotations
@@ -20,11 +22,13 @@ import math
 import os
 import threading
 import time
+from functools import partial
 
 import numpy as np
 
 from airdrop_gnc.graph import topics as tp
 from airdrop_gnc.graph.lockstep import READY_STEP, Leader, Tick
+from airdrop_gnc.graph.publish_queue import PublishQueue
 from airdrop_gnc.nodes.base import GraphNode, run_node
 from airdrop_sim.drop.run import RECORD_PERIOD_S, default_tick_s
 from airdrop_sim.drop.stages.dynamics import DynamicsStage
@@ -36,6 +40,10 @@ from msg_adapters import graph_messages as gm
 
 LINES = '/sim/truth/lines'
 _TIMING = {} if os.environ.get('AIRDROP_TIMING') else None
+# real time: a queued message waits at most this long before it is sent whatever the step's
+# slack [s]; a send is expected to end this long before the next deadline [s]
+PUBLISH_MAX_DELAY_S = 0.02
+PUBLISH_GUARD_S = 0.0001
 DEFAULT_PARTICIPANTS = ['navigation', 'guidance', 'master_controller', 'actuator', 'winch',
                         'ground_station']
 
@@ -150,43 +158,49 @@ class DynamicsNode(GraphNode):
 
     # ------------------------------------------------------------------ outputs
 
-    def _publish_frame(self, frame) -> None:
+    def _publish_frame(self, frame, out=None) -> None:
+        """Publish the frame's messages now, or hand each to ``out(topic, build)`` (the
+        real-time publish queue) to be built and sent later, in the same order."""
         self._frame_started = time.monotonic()
+        if out is None:
+            out = self._send_now
         T = self.types
         self.step_index += 1
         self.t_s = frame.t_s
         for s in frame.imu:
-            self.publish('/sensors/imu', mm.imu_msg(T, s.t_s, s.angular_velocity_frd_radps,
-                                                    s.specific_force_frd_mps2))
+            out('/sensors/imu', partial(mm.imu_msg, T, s.t_s, s.angular_velocity_frd_radps,
+                                        s.specific_force_frd_mps2))
         for s in frame.gnss:
             pos = s.position_ned_m if s.fix else None
             sh, sv = s.position_sigma_m
-            self.publish('/sensors/gnss/fix', mm.navsatfix_msg(
-                T, s.t_s, pos, self.origin, sh if s.fix else None, sv if s.fix else None,
-                bool(s.fix)))
+            out('/sensors/gnss/fix', partial(
+                mm.navsatfix_msg, T, s.t_s, pos, self.origin, sh if s.fix else None,
+                sv if s.fix else None, bool(s.fix)))
             vh, vv = _pair(s.velocity_sigma_mps)
             vel = s.velocity_ned_mps if s.fix else np.zeros(3)
-            self.publish('/sensors/gnss/vel', mm.gnss_velocity_msg(T, s.t_s, vel, vh, vv))
+            out('/sensors/gnss/vel', partial(mm.gnss_velocity_msg, T, s.t_s, vel, vh, vv))
         for s in frame.baro:
-            self.publish('/sensors/baro', mm.baro_msg(T, s.t_s, s.pressure_pa))
+            out('/sensors/baro', partial(mm.baro_msg, T, s.t_s, s.pressure_pa))
         for s in frame.magnetometer:
-            self.publish('/sensors/mag', mm.magnetic_field_msg(T, s.t_s, s.field_frd_t))
+            out('/sensors/mag', partial(mm.magnetic_field_msg, T, s.t_s, s.field_frd_t))
         tr = frame.truth
-        self.publish('/sim/truth/odom', mm.odometry_msg(T, tr.t_s, tr.position_ned_m,
-                                                         tr.velocity_ned_mps,
-                                                         tr.quat_frd_to_ned, tr.rates_frd_radps))
-        self.publish('/sim/truth/wind', mm.wind_msg(T, tr.t_s, frame.wind_payload_ned_mps))
-        self.publish('/sim/truth/dynamic_pressure',
-                     mm.baro_msg(T, tr.t_s, frame.q_bar_pa, frame_id='canopy'))
+        out('/sim/truth/odom', partial(mm.odometry_msg, T, tr.t_s, tr.position_ned_m,
+                                       tr.velocity_ned_mps, tr.quat_frd_to_ned,
+                                       tr.rates_frd_radps))
+        out('/sim/truth/wind', partial(mm.wind_msg, T, tr.t_s, frame.wind_payload_ned_mps))
+        out('/sim/truth/dynamic_pressure',
+            partial(mm.baro_msg, T, tr.t_s, frame.q_bar_pa, frame_id='canopy'))
         if tr.t_s >= self.next_track_s - 1e-9:
             self.track_t.append(tr.t_s)
             self.track_v.append(np.array(tr.velocity_ned_mps))
             self.next_track_s += RECORD_PERIOD_S
         if frame.touchdown_s is not None:
             self._touchdown(frame)
-        self.publish(tp.CLOCK, gm.clock_msg(T, frame.t_s))
-        tick = Tick(self.step_index, frame.t_s, self.leader.totals(self.own.published))
-        self._pubs[tp.LOCKSTEP_TICK].publish(gm.lockstep_tick_msg(T, tick))
+        out(tp.CLOCK, partial(gm.clock_msg, T, frame.t_s))
+        step = self.step_index
+        # the counts when the tick is sent: every message queued before it is out by then
+        out(tp.LOCKSTEP_TICK, lambda: gm.lockstep_tick_msg(
+            T, Tick(step, frame.t_s, self.leader.totals(self.own.published))))
         if _TIMING is not None:
             now = time.monotonic()
             _TIMING.setdefault('cycle', []).append(now - getattr(self, '_issued_at', now))
@@ -195,6 +209,15 @@ class DynamicsNode(GraphNode):
             if self.step_index % 500 == 0:
                 self.get_logger().info('timing ms: ' + ', '.join(
                     f'{k} {1e3 * float(np.median(v[-500:])):.2f}' for k, v in _TIMING.items()))
+
+    def _send_now(self, topic: str, build) -> None:
+        self._send(topic, build())
+
+    def _send(self, topic: str, msg) -> None:
+        if topic == tp.LOCKSTEP_TICK:      # the handshake itself is not counted
+            self._pubs[topic].publish(msg)
+        else:
+            self.publish(topic, msg)
 
     def _touchdown(self, frame) -> None:
         tr = frame.truth
@@ -246,40 +269,63 @@ class DynamicsNode(GraphNode):
         time.sleep(1.0)
         period = self.stage.tick_s
         every = max(1, round(self.publish_period_s / period))
+        # a frame's messages go out in the slack after the following steps, never in one
+        # burst that would make the next step late (see airdrop_gnc.graph.publish_queue)
+        queue = PublishQueue(self._send, max_delay_s=max(PUBLISH_MAX_DELAY_S, 2 * every * period))
         held = []
         self._publish_frame(self.stage.start())
         t0 = time.monotonic()
         k = 0
-        while not self.stopped and not self.stage.landed:
-            k += 1
-            deadline = t0 + k * period
-            while True:      # sleep most of the wait, spin the last 0.3 ms
-                left = deadline - time.monotonic()
-                if left <= 0.0:
-                    break
-                if left > 0.0003:
-                    time.sleep(left - 0.0003)
-            late_ms = (time.monotonic() - deadline) * 1e3
-            self.jitter_ms.append(late_ms)
-            if late_ms > period * 1e3:
-                self.missed += 1
-            try:
+        try:
+            while not self.stopped and not self.stage.landed:
+                k += 1
+                deadline = t0 + k * period
+                while True:      # sleep most of the wait, spin the last 0.3 ms
+                    left = deadline - time.monotonic()
+                    if left <= 0.0:
+                        break
+                    if left > 0.0003:
+                        time.sleep(left - 0.0003)
+                late_ms = (time.monotonic() - deadline) * 1e3
+                self.jitter_ms.append(late_ms)
+                if late_ms > period * 1e3:
+                    self.missed += 1
                 held.append(self._advance(publish=False))
-                if len(held) >= every or self.stage.landed:
+                if self.stage.landed:          # everything pending, then the touchdown frame
+                    queue.flush()
                     self._publish_frame(_merged(held))
                     held = []
-            except Exception as err:
-                self.report('error', f'dynamics stopped at {self.stage.t_s:.3f} s: {err}')
+                    break
+                if len(held) >= every:
+                    self._publish_frame(_merged(held), out=queue.put)
+                    held = []
+                if k % round(1.0 / period) == 0:
+                    j = np.asarray(self.jitter_ms[-1000:])
+                    self.set_status('ok' if self.missed == 0 else 'warn', 'running (real time)',
+                                    jitter_p50_ms=f'{np.percentile(j, 50):.4f}',
+                                    jitter_p99_ms=f'{np.percentile(j, 99):.4f}',
+                                    missed_deadlines=str(self.missed),
+                                    publish_delay_max_ms=f'{queue.max_delay_seen_s * 1e3:.2f}')
+                queue.drain(deadline + period - PUBLISH_GUARD_S)
+        except Exception as err:
+            if not self.context.ok():      # shut down under us: nothing can be published
                 return
-            if k % round(1.0 / period) == 0:
-                j = np.asarray(self.jitter_ms[-1000:])
-                self.set_status('ok' if self.missed == 0 else 'warn', 'running (real time)',
-                                jitter_p50_ms=f'{np.percentile(j, 50):.4f}',
-                                jitter_p99_ms=f'{np.percentile(j, 99):.4f}',
-                                missed_deadlines=str(self.missed))
+            self.report('error', f'dynamics stopped at {self.stage.t_s:.3f} s: {err}')
+        # stopped before touchdown (or failed): what was stepped still goes out, while
+        # ROS is up
+        if held:
+            self._publish_frame(_merged(held), out=queue.put)
+        if len(queue) and self.context.ok():
+            try:
+                queue.flush()
+            except Exception as err:
+                self.get_logger().error(f'{len(queue)} messages not published at the stop: '
+                                        f'{err}')
 
     def on_shutdown(self) -> None:
         self.stopped = True
+        if self._thread is not None:       # let the real-time loop send what it holds
+            self._thread.join(timeout=2.0)
 
 
 def _merged(frames):

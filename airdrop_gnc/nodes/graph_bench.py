@@ -14,7 +14,8 @@ __all__ = ['measure_graph']
 
 def _realtime_jitter(env: dict, seconds: float, tick_s: float) -> dict:
     """The dynamics alone in real time at ``tick_s`` (physics at the same step), its
-    frames published every 10 ms."""
+    frames published every 10 ms, spread over the following steps (the publish delay is
+    the longest a message waited for its turn)."""
     import rclpy
 
     from airdrop_gnc.graph.processes import NodeProcess, stop_all
@@ -46,6 +47,8 @@ def _realtime_jitter(env: dict, seconds: float, tick_s: float) -> dict:
         return {'realtime_step_jitter_p50_ms': float(status.get('jitter_p50_ms', 'nan')),
                 'realtime_step_jitter_p99_ms': float(status.get('jitter_p99_ms', 'nan')),
                 'realtime_missed_deadlines': int(status.get('missed_deadlines', -1)),
+                'realtime_publish_delay_max_ms': float(status.get('publish_delay_max_ms',
+                                                                  'nan')),
                 'realtime_step_ms': tick_s * 1e3,
                 'realtime_sim_s': watcher.t_s}
     finally:
