@@ -11,15 +11,18 @@ without an ack before a participant is reported stale), ``lockstep``,
 ``wait_for_inputs`` (real time: start only once the winch is discovered; false to run
 the dynamics alone, e.g. to measure its jitter), ``publish_period_s`` (real time: step
 the physics every tick but publish the frames, with every sensor sample, at this period;
-0 = every tick).  In real time a frame's messages are not published in one burst, which
-would make the next step late: they queue and go out in order in the slack after the
-following steps (``airdrop_gnc.graph.publish_queue``); touchdown and a stop send all.
+0 = every tick), ``realtime_priority`` (real time: the pacing thread's SCHED_FIFO
+priority, 1-99, 0 = normal scheduling).  In real time a frame's messages are not
+published in one burst, which would make the next step late: they queue and go out in
+order in the slack after the following steps (``airdrop_gnc.graph.publish_queue``);
+touchdown and a stop send all.
 """
 
 from __future__ import annotations
 
 import math
 import os
+import sys
 import threading
 import time
 from functools import partial
@@ -27,6 +30,7 @@ from functools import partial
 import numpy as np
 
 from airdrop_gnc.graph import topics as tp
+from airdrop_gnc.graph.jitter import JitterStats
 from airdrop_gnc.graph.lockstep import READY_STEP, Leader, Tick
 from airdrop_gnc.graph.publish_queue import PublishQueue
 from airdrop_gnc.nodes.base import GraphNode, run_node
@@ -60,6 +64,7 @@ class DynamicsNode(GraphNode):
         self.declare_parameter('stale_after_s', 3.0)
         self.declare_parameter('wait_for_inputs', True)
         self.declare_parameter('publish_period_s', 0.0)
+        self.declare_parameter('realtime_priority', 0)
         g = lambda n: self.get_parameter(n).value   # noqa: E731
         self.params = load_params(g('preset'))
         self.scenario = load_scenario(g('scenario'))
@@ -70,6 +75,10 @@ class DynamicsNode(GraphNode):
         self.publish_period_s = float(g('publish_period_s'))
         if not 0.0 <= self.publish_period_s <= 1.0:
             raise ValueError(f'publish_period_s must be in [0, 1] s, got {self.publish_period_s}')
+        self.realtime_priority = int(g('realtime_priority'))
+        if not 0 <= self.realtime_priority <= 99:
+            raise ValueError(f'realtime_priority must be 0 (off) or a SCHED_FIFO priority '
+                             f'1-99, got {self.realtime_priority}')
         self.stage = DynamicsStage(self.params, self.scenario, seed, tick)
         dz = self.scenario.drop_zone
         self.origin = geodesy.GeoOrigin.from_ground(dz.latitude_deg, dz.longitude_deg,
@@ -82,8 +91,9 @@ class DynamicsNode(GraphNode):
         self.track_t, self.track_v = [], []
         self.next_track_s = 0.0
         self.waiting_since = time.monotonic()
-        self.jitter_ms: list[float] = []
-        self.missed = 0
+        # whole-run lateness of the real-time steps, to the microsecond
+        self.jitter = JitterStats(deadline_ms=self.stage.tick_s * 1e3, resolution_ms=0.001,
+                                  max_ms=50.0)
         self.create_subscription(mm_ack_class(), tp.LOCKSTEP_ACK, self._on_ack,
                                  _qos(tp.LOCKSTEP_ACK))
         self.create_timer(0.5, self._watchdog, clock=self.steady)
@@ -238,11 +248,8 @@ class DynamicsNode(GraphNode):
                   'target_north_m': repr(float(sc.target_ne_m[0])),
                   'wind_speed_mps': repr(float(sc.wind.speed_mps)),
                   'wind_from_deg': repr(float(sc.wind.from_deg))}
-        if self.jitter_ms:
-            j = np.asarray(self.jitter_ms)
-            values.update(jitter_p50_ms=f'{np.percentile(j, 50):.4f}',
-                          jitter_p99_ms=f'{np.percentile(j, 99):.4f}',
-                          missed_deadlines=str(self.missed))
+        if self.jitter.count:
+            values.update(self._jitter_values())
         self.set_status('ok', f'landed at {frame.touchdown_s:.2f} s, miss {s["miss_m"]:.1f} m',
                         **values)
         self.report('ok', 'touchdown', **values)
@@ -267,6 +274,7 @@ class DynamicsNode(GraphNode):
         while not self.stopped and self.wait_for_inputs and not self.discovered():
             time.sleep(0.05)
         time.sleep(1.0)
+        self._raise_priority()
         period = self.stage.tick_s
         every = max(1, round(self.publish_period_s / period))
         # a frame's messages go out in the slack after the following steps, never in one
@@ -286,10 +294,7 @@ class DynamicsNode(GraphNode):
                         break
                     if left > 0.0003:
                         time.sleep(left - 0.0003)
-                late_ms = (time.monotonic() - deadline) * 1e3
-                self.jitter_ms.append(late_ms)
-                if late_ms > period * 1e3:
-                    self.missed += 1
+                self.jitter.add((time.monotonic() - deadline) * 1e3)
                 held.append(self._advance(publish=False))
                 if self.stage.landed:          # everything pending, then the touchdown frame
                     queue.flush()
@@ -300,11 +305,8 @@ class DynamicsNode(GraphNode):
                     self._publish_frame(_merged(held), out=queue.put)
                     held = []
                 if k % round(1.0 / period) == 0:
-                    j = np.asarray(self.jitter_ms[-1000:])
-                    self.set_status('ok' if self.missed == 0 else 'warn', 'running (real time)',
-                                    jitter_p50_ms=f'{np.percentile(j, 50):.4f}',
-                                    jitter_p99_ms=f'{np.percentile(j, 99):.4f}',
-                                    missed_deadlines=str(self.missed),
+                    self.set_status('ok' if self.jitter.missed == 0 else 'warn',
+                                    'running (real time)', **self._jitter_values(),
                                     publish_delay_max_ms=f'{queue.max_delay_seen_s * 1e3:.2f}')
                 queue.drain(deadline + period - PUBLISH_GUARD_S)
         except Exception as err:
@@ -321,6 +323,30 @@ class DynamicsNode(GraphNode):
             except Exception as err:
                 self.get_logger().error(f'{len(queue)} messages not published at the stop: '
                                         f'{err}')
+
+    def _jitter_values(self) -> dict:
+        """Step lateness since the start: p50, p99, max [ms] and missed deadlines."""
+        j = self.jitter
+        return {'jitter_p50_ms': f'{j.percentile_ms(50):.4f}',
+                'jitter_p99_ms': f'{j.percentile_ms(99):.4f}',
+                'jitter_max_ms': f'{j.max_ms:.4f}', 'missed_deadlines': str(j.missed),
+                'steps': str(j.count)}
+
+    def _raise_priority(self) -> None:
+        """Put the pacing thread under SCHED_FIFO at ``realtime_priority`` (Linux; needs
+        CAP_SYS_NICE): other processes then no longer preempt the steps.  Refused, it
+        says so and runs at normal priority."""
+        if not self.realtime_priority:
+            return
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(self.realtime_priority))
+        except (AttributeError, OSError) as err:
+            self.report('warn', f'realtime_priority {self.realtime_priority} refused ({err}): '
+                                f'stepping at normal priority')
+            return
+        # a waiting step must get the GIL from the executor thread within a step
+        sys.setswitchinterval(min(sys.getswitchinterval(), 0.2 * self.stage.tick_s))
+        self.report('ok', f'pacing thread at SCHED_FIFO priority {self.realtime_priority}')
 
     def on_shutdown(self) -> None:
         self.stopped = True

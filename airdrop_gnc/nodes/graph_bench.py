@@ -9,10 +9,13 @@ from pathlib import Path
 
 import yaml
 
-__all__ = ['measure_graph']
+__all__ = ['measure_graph', 'REALTIME_PRIORITY']
+
+# the HIL set-up: the dynamics' pacing thread under SCHED_FIFO (refused: normal priority)
+REALTIME_PRIORITY = 50
 
 
-def _realtime_jitter(env: dict, seconds: float, tick_s: float) -> dict:
+def _realtime_jitter(env: dict, seconds: float, tick_s: float, priority: int = 0) -> dict:
     """The dynamics alone in real time at ``tick_s`` (physics at the same step), its
     frames published every 10 ms, spread over the following steps (the publish delay is
     the longest a message waited for its turn)."""
@@ -29,7 +32,7 @@ def _realtime_jitter(env: dict, seconds: float, tick_s: float) -> dict:
     params = {'dynamics': {'ros__parameters': {
         'preset': str(run_dir / 'preset.yaml'), 'scenario': 'steady_wind', 'tick_s': tick_s,
         'lockstep': False, 'wait_for_inputs': False, 'use_sim_time': False,
-        'publish_period_s': 0.01}}}
+        'publish_period_s': 0.01, 'realtime_priority': priority}}}
     (run_dir / 'dynamics.yaml').write_text(yaml.safe_dump(params))
     rclpy.init(domain_id=int(env['ROS_DOMAIN_ID']))
     proc = NodeProcess('dynamics', run_dir / 'dynamics.yaml', env, run_dir / 'dynamics.log')
@@ -67,8 +70,13 @@ def measure_graph(progress=None) -> dict:
     p50, p99 = measure_hop_latency_us(env)
     out.update(dds_hop_latency_p50_us=p50, dds_hop_latency_p99_us=p99)
     if progress:
-        progress('real time, 1 kHz step, 20 s')
-    out.update(_realtime_jitter(env, 20.0, 0.001))
+        progress(f'real time, 1 kHz step, 20 s, SCHED_FIFO priority {REALTIME_PRIORITY}')
+    out.update(_realtime_jitter(env, 20.0, 0.001, REALTIME_PRIORITY))
+    if progress:
+        progress('real time, 1 kHz step, 20 s, normal scheduling')
+    out.update({k.replace('realtime_', 'realtime_normal_priority_'): v
+                for k, v in _realtime_jitter(env, 20.0, 0.001, 0).items()
+                if 'jitter' in k or 'missed' in k})
     if progress:
         progress('lockstep graph, short_hop drop')
     s = run_graph(preset='snowflake', scenario_ref='short_hop', seed=0, mode='lockstep',

@@ -41,7 +41,7 @@ def _stamp(topic, msg) -> float:
     return s.sec + 1e-9 * s.nanosec
 
 
-def _run(tmp_path, monkeypatch, *, land_at_s=None, stop_at_s=1.5):
+def _run(tmp_path, monkeypatch, *, land_at_s=None, stop_at_s=1.5, extra=()):
     """Run the node until it lands at ``land_at_s`` (a forced touchdown) or is stopped at
     ``stop_at_s``; (what it sent in order as (topic, stamp), the node's last time, the
     preset file)."""
@@ -83,7 +83,8 @@ def _run(tmp_path, monkeypatch, *, land_at_s=None, stop_at_s=1.5):
             Parameter('preset', value=str(tmp_path / 'preset.yaml')),
             Parameter('scenario', value='steady_wind'), Parameter('tick_s', value=STEP_S),
             Parameter('lockstep', value=False), Parameter('wait_for_inputs', value=False),
-            Parameter('publish_period_s', value=0.01)])
+            Parameter('publish_period_s', value=0.01)] + [
+                Parameter(k, value=v) for k, v in extra])
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
         end = time.monotonic() + 60.0
@@ -152,3 +153,22 @@ def test_realtime_touchdown_publishes_everything_pending_then_the_touchdown(tmp_
     assert [sent[i][1] for i in reports] == ['touchdown']
     # the touchdown frame is the last: after the report only its /clock and tick
     assert reports[0] == len(sent) - 3
+
+
+def test_a_refused_realtime_priority_is_reported_and_the_loop_runs_on(tmp_path, monkeypatch):
+    import os
+
+    def refuse(*args):
+        raise PermissionError(1, 'Operation not permitted')
+    monkeypatch.setattr(os, 'sched_setscheduler', refuse)
+    sent, t_end, preset = _run(tmp_path, monkeypatch, stop_at_s=1.0,
+                               extra=[('realtime_priority', 40)])
+    reports = [m for topic, m in sent if topic == 'report']
+    assert any('realtime_priority 40 refused' in m and 'normal priority' in m
+               for m in reports), reports
+    _check_complete_and_ordered(sent, t_end, preset)
+
+
+def test_a_realtime_priority_out_of_range_is_named(tmp_path, monkeypatch):
+    with pytest.raises(ValueError, match='realtime_priority'):
+        _run(tmp_path, monkeypatch, extra=[('realtime_priority', 120)])
