@@ -1,8 +1,8 @@
 """All nodes in one executor under a private rclpy context and domain id.
 
-One executor serialises every callback of seven nodes, so it runs far slower than real
-time here (about 0.2x); the test flies the first seconds of the short_hop drop and checks
-the state against the one-process loop at the same tick.
+One executor serialises every callback of seven nodes on one core (about real time
+here); the test flies the first seconds of the short_hop drop and checks the state
+against the one-process loop at the same tick.
 """
 
 import os
