@@ -51,6 +51,12 @@ guidance:
       s_turn_half_width_turn_radii: 0.5
       s_turn_min_distance_turn_radii: 2.0
       s_turn_room_turn_radii: 2.0
+      weave_final: true
+      weave_angle_rad: 0.8
+      weave_final_turn_radii: 1.0
+      weave_room_turn_radii: 1.0
+      weave_trigger_height_m: 2.0
+      weave_height_margin_m: 1.0
       loop_min_distance_turn_radii: 2.0
       flare_brake_sym: 1.0
       flare_ramp_s: 0.5

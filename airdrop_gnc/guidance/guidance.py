@@ -48,6 +48,19 @@ it (cross-track law), sets the glide slope to the flare point with symmetric bra
 (``planner.final_glide_brake``), S-turns when the brake is not enough and flies a 360
 when even S-turns would leave it far too high and there is room.
 
+The *weave* (``weave_final``) covers what is left: high on the line, too close in for
+S-turns (a cargo canopy's turn radius is a large part of its final leg), with a brake that
+cannot steepen the glide enough.  Settled on the line (or converging onto it) more than
+``weave_final_turn_radii + weave_room_turn_radii`` turn radii from the flare point, with
+more than ``weave_trigger_height_m`` to spare over the shortest path back onto the line's
+last ``weave_final_turn_radii`` turn radii, the vehicle turns ``weave_angle_rad`` off the
+line (on the side it heads to) and holds that course while that shortest path back still
+leaves path to spare, re-evaluated every step from the measured height and the pose
+``turn_lag_s`` ahead (closed loop: a gust that lifts it lengthens the detour).  Then it
+flies that path back (the intercept's receding-horizon Dubins path and committed final
+turn), or the cross-track law when the way back would take a loop or more height than is
+left, and captures the line again.
+
 Unusable navigation (``valid`` false or NaN/inf in position, velocity or heading): the
 last brake is held with wings level (turn 0), the phase does not change and
 ``state.status`` says so; a flare in progress continues its brake schedule.  Commands are
@@ -81,6 +94,8 @@ FINAL_TURN_STRAIGHT_TURN_RADII = 0.1   # commit to the turn onto the line when t
                                        # before it is this short
 FINAL_TURN_RELEASE_TURN_RADII = 2.0    # give the committed turn up this far off the line
 FINAL_TURN_MAX_RAD = 1.1 * math.pi   # no commitment to a loop (its end is not a tangency)
+WEAVE_SIDE_HEADING_RAD = math.radians(5.0)   # heading error that picks the weave's side
+WEAVE_RETURN_MAX_TURN_RAD = math.pi          # a return turning more is a loop: not flown
 
 
 @dataclass(frozen=True)
@@ -100,6 +115,8 @@ class GuidanceState:
     first_turn_sign: int = 0                     # Dubins direction hysteresis
     final_turn_sign: int = 0                     # committed to the turn onto the line
     s_turn_sign: int = 0                         # 0: no S-turn
+    weave_sign: int = 0                          # outward leg off the final line: its side
+    weave_return: bool = False                   # flying back onto the line after it
     brake_trim: float = 0.0                      # final line: integral of the glide error
     loop_left_rad: float | None = None           # a 360 on the final line in progress
     loop_last_heading_rad: float | None = None
@@ -192,7 +209,7 @@ def _wind_ne(wind: WindEstimate | None) -> tuple[tuple[float, float], bool]:
 
 def _enter(state: GuidanceState, phase: str, t_s: float, reason: str):
     state = replace(state, phase=phase, t_phase_start_s=t_s, first_turn_sign=0, s_turn_sign=0,
-                    final_turn_sign=0,
+                    final_turn_sign=0, weave_sign=0, weave_return=False,
                     brake_trim=0.0,
                     loop_left_rad=None, loop_last_heading_rad=None, below_need_since_s=None,
                     on_final_line=False if phase in ('homing', 'energy_management')
@@ -617,6 +634,8 @@ def _choose_path(paths, prev_sign: int, tol_m: float):
 
 def _final_approach(state: GuidanceState, ctx: _Ctx):
     p = ctx.params
+    if state.weave_sign or state.weave_return:
+        return _weave(state, ctx)
     if not state.on_final_line:
         radius = pl.loiter_radius_m(ctx.mission, p, math.hypot(*ctx.wind_ne_mps))
         approach = pl.make_approach(ctx.mission, p, state.approach_heading_rad, ctx.wind_ne_mps,
@@ -856,6 +875,16 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
                   else 'final line, last S-turn leg back to the line')
     else:
         s_sign = 0
+        if (p.weave_final and required > 0.0 and glide_max > p.s_turn_trigger_ratio * required
+                and along > (p.weave_final_turn_radii + p.weave_room_turn_radii) * r
+                and _weave_may_start(ctx, line_heading, cross)):
+            side = _weave_side(ctx, line_heading, cross)
+            excess = (_weave_residual_m(ctx, line_heading)
+                      - _brake_burn_path_m(ctx, line_heading, along, glide_max))
+            if excess > _weave_trigger_path_m(p):
+                state = replace(state, on_final_line=False, weave_sign=side, weave_return=False,
+                                s_turn_sign=0, brake_trim=0.0)
+                return _weave(state, ctx)
         trim = _glide_trim(state, ctx, required, brake, line_heading)
         brake = _clamp(brake + trim, 0.0, p.brake_sym_max)
         state = replace(state, brake_trim=trim)
@@ -876,6 +905,130 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
                     height_needed_m=h_need, height_excess_m=ctx.height_m - h_need,
                     status=ctx.status(status))
     return state, _command(ctx.t_s, state, p, turn, brake, psi_d, p.brake_sym_max), ()
+
+
+# --- weave: a detour off the final line burns the excess the brake cannot ---------------------
+
+def _weave_params(p: GuidanceParams) -> GuidanceParams:
+    """The weave's return is planned with its own (small) arrival margin."""
+    return replace(p, arrival_height_margin_m=p.weave_height_margin_m)
+
+
+def _weave_final_m(p: GuidanceParams) -> float:
+    """Length [m] of the last stretch of the final line a weave returns to."""
+    return p.weave_final_turn_radii * p.turn_radius_m
+
+
+def _weave_trigger_path_m(p: GuidanceParams) -> float:
+    """``weave_trigger_height_m`` as air path [m] at the brakes-off glide."""
+    return p.weave_trigger_height_m * p.glide_ratio
+
+
+def _brake_burn_path_m(ctx: _Ctx, line_heading: float, along_m: float,
+                       glide_steep: float) -> float:
+    """Air path [m] (at the brakes-off glide) whose height the brake can burn on the line
+    from ``along_m`` to the weave's last stretch, braking from the nominal brake to the
+    steepest glide ``glide_steep``: what a weave need not burn."""
+    p = ctx.params
+    glide_nom = (pl.ground_speed_along(p.airspeed_at(p.final_brake_sym_nominal),
+                                       ctx.wind_ne_mps, line_heading)
+                 / p.sink_at(p.final_brake_sym_nominal))
+    if glide_nom <= 0.0 or glide_steep <= 0.0:
+        return 0.0
+    stretch = max(0.0, along_m - _weave_final_m(p))
+    return stretch * max(0.0, 1.0 / glide_steep - 1.0 / glide_nom) * p.glide_ratio
+
+
+def _weave_approach(ctx: _Ctx, heading_rad: float) -> pl.Approach:
+    return pl.make_approach(ctx.mission, ctx.params, heading_rad, ctx.wind_ne_mps)
+
+
+def _weave_residual_m(ctx: _Ctx, heading_rad: float) -> float:
+    """Air path [m] to spare (> 0: too high) if the vehicle flew, from the pose
+    ``turn_lag_s`` ahead, the shortest path onto the final line ``_weave_final_m`` from
+    the flare point and then that stretch (``planner.energy_residual_m`` with the weave's
+    margin).  Re-evaluated every step from the measured height: the closed loop."""
+    p = _weave_params(ctx.params)
+    return pl.energy_residual_m(ctx.plan_pose, ctx.plan_height_m,
+                                _weave_approach(ctx, heading_rad), _weave_final_m(p),
+                                ctx.wind_ne_mps, p)
+
+
+def _weave_may_start(ctx: _Ctx, line_heading: float, cross_m: float) -> bool:
+    """Settled on the line (heading within ``capture_heading_rad``), or still converging
+    onto it within twice that (the outward leg then goes on across the line, no turn to
+    reverse); not while still heading away from the line after the turn onto it."""
+    err = pl.wrap_pi(ctx.heading_rad - line_heading)
+    tol = ctx.params.capture_heading_rad
+    return abs(err) <= tol or (abs(err) <= 2.0 * tol and err * cross_m < 0.0)
+
+
+def _weave_side(ctx: _Ctx, line_heading: float, cross_m: float) -> int:
+    """Side of the outward leg (+1 right of the line): the side the vehicle heads to (no
+    turn to reverse first), else the side it is on, else right."""
+    err = pl.wrap_pi(ctx.heading_rad - line_heading)
+    if abs(err) > WEAVE_SIDE_HEADING_RAD:
+        return 1 if err > 0.0 else -1
+    return -1 if cross_m < 0.0 else 1
+
+
+def _weave_return_flyable(ctx: _Ctx, approach: pl.Approach, residual_m: float) -> bool:
+    """Is the return onto the last stretch a path without a loop (at most half a turn
+    each way) that the height left allows (``residual_m`` no lower than the return's
+    margin below zero: it still reaches the stretch on the slope)?"""
+    p = _weave_params(ctx.params)
+    if residual_m < -p.weave_height_margin_m * p.glide_ratio:
+        return False
+    length = _weave_final_m(p)
+    t_pre = pl.pre_final_time_s(ctx.plan_height_m, approach, length, p)
+    path = pl.entry_paths(ctx.plan_pose, approach, length, max(0.0, t_pre), ctx.wind_ne_mps,
+                          p)[0]
+    turning = path.params[0] + path.params[2] + (path.params[1] if path.signs[1] else 0.0)
+    return turning <= WEAVE_RETURN_MAX_TURN_RAD
+
+
+def _weave(state: GuidanceState, ctx: _Ctx):
+    """Outward leg: course ``weave_angle_rad`` off the final line on side
+    ``state.weave_sign`` while the shortest path back onto its last stretch still leaves
+    path to spare; then the return, the intercept's receding-horizon Dubins path to that
+    entry (final-turn commitment included), until the line is captured."""
+    p = ctx.params
+    heading = (state.final_line_heading_rad if state.final_line_heading_rad is not None
+               else state.approach_heading_rad)
+    approach = _weave_approach(ctx, heading)
+    residual = _weave_residual_m(ctx, heading)
+    un, ue = approach.unit_ne
+    w_along = un * ctx.wind_ne_mps[0] + ue * ctx.wind_ne_mps[1]
+    if state.weave_sign:
+        if residual > 0.0:
+            course = heading + state.weave_sign * p.weave_angle_rad
+            brake = pl.s_turn_brake(p, w_along)
+            psi_d = pl.heading_for_course(course, p.airspeed_at(brake), ctx.wind_ne_mps)
+            turn = _heading_turn(psi_d, ctx.heading_rad, p)
+            h_excess = residual * p.sink_rate_mps / p.airspeed_mps
+            state = replace(state, height_excess_m=h_excess, status=ctx.status(
+                f'final approach, weave out {"right" if state.weave_sign > 0 else "left"}, '
+                f'{h_excess:.1f} m to burn'))
+            return state, _command(ctx.t_s, state, p, turn, brake, psi_d, p.brake_sym_max), ()
+        state = replace(state, weave_sign=0, weave_return=True, first_turn_sign=0)
+    along = _on_line(ctx, approach)
+    if state.final_turn_sign and along is None:
+        done = _final_turn(state, ctx, approach)
+        if done is not None:
+            return done
+        along = _on_line(ctx, approach, wide=True, heading_factor=2.0)
+        state = replace(state, final_turn_sign=0)
+    if along is None and not _weave_return_flyable(ctx, approach, residual):
+        # the way back onto the last stretch would take a loop (or more height than is
+        # left): the cross-track law is the straightest way back to the line
+        along = max(approach.along_to_flare_m(ctx.pos_ne_m), 0.0)
+    if along is not None:
+        state = replace(state, weave_return=False, on_final_line=True,
+                        final_line_heading_rad=approach.heading_rad, final_length_m=along)
+        return _final_line(state, ctx)
+    sol = pl.LegSolution(_weave_final_m(p), residual, 'matched')
+    state, cmd, more = _intercept(state, replace(ctx, params=_weave_params(p)), approach, sol)
+    return replace(state, status=state.status.replace('intercept', 'weave back', 1)), cmd, more
 
 
 def _flare(state: GuidanceState, ctx: _Ctx):

@@ -115,6 +115,25 @@ class GuidanceParams:
     s_turn_room_turn_radii: float = _f(
         0.0, ge=0.0, doc='a new S-turn starts only this much farther out than '
                          's_turn_min_distance (room to reverse and come back to the line)')
+    weave_final: bool = _f(True, doc='on the final line, too high for the brake and too '
+                                     'close for S-turns: turn out off the line and fly '
+                                     'back (shortest path) onto its last stretch once the '
+                                     'detour has burnt the excess (closed loop on the '
+                                     'height measured)')
+    weave_angle_rad: float = _f(0.8, gt=0.0, lt=math.pi / 2,
+                                doc='course offset from the line of the outward leg [rad]')
+    weave_final_turn_radii: float = _f(
+        1.0, gt=0.0, doc='the return aims at the line this far (turn radii) from the flare '
+                         'point; that last stretch is flown on the line')
+    weave_room_turn_radii: float = _f(
+        1.0, ge=0.0, doc='an outward leg starts only this much (turn radii) farther out '
+                         'than the last stretch')
+    weave_trigger_height_m: float = _f(
+        2.0, gt=0.0, doc='excess height over the planned return that starts an outward '
+                         'leg [m]')
+    weave_height_margin_m: float = _f(
+        1.0, ge=0.0, doc='the return is planned to reach the last stretch this much higher '
+                         'than needed [m]')
     loop_min_distance_turn_radii: float = _f(
         2.0, ge=0.0, doc='no 360 turn on the final closer than this to the flare point')
 

@@ -30,21 +30,19 @@ def drop(preset, scenario, seed=0):
     return _cache[key]
 
 
-GPDAS_CALM_PENDING = pytest.mark.xfail(
-    strict=True, reason='gpdas in calm air reaches the final line 11-16 m high, its brake '
-                        'cannot steepen the still-air glide (braking flattens it on this '
-                        'model) and S-turns are locked out closer than 4 turn radii of the '
-                        'flare point: seed 0 lands 42 m long')
 SNOWFLAKE_CALM_PENDING = pytest.mark.xfail(
-    strict=True, reason='since the loop runs with the node graph\'s transport delays (one '
-                        '10 ms tick a hop, ~60 ms from sensors to brakes) snowflake in calm '
-                        'air lands 27 m away on seed 0 (seeds 1-3: 24, 3, 2 m); without them '
-                        'seeds 0-2 landed 10.5, 6.6, 10.9 m: its guidance is tuned too '
-                        'finely for its fast turn response')
+    strict=True, reason='snowflake in calm air lands 27 m short on seed 0 (seeds 1-3: 24, 3, '
+                        '2 m), the final-line weave does not change it: after the loiter exit '
+                        'the intercept\'s receding horizon alternates between an LRL path '
+                        '(a tiny left arc first, flown as straight on) and an RSL one (turn '
+                        'right now) as the pose predicted turn_lag_s ahead swings which word is '
+                        'shortest; the flips cost path, it ends 24 m below the need and reaches '
+                        'the line 35 m outside it.  (Without the transport delays seeds 0-2 '
+                        'landed 10.5, 6.6, 10.9 m.)')
 
 
 @pytest.mark.parametrize('preset, scenario', [
-    pytest.param('gpdas', 'calm', marks=GPDAS_CALM_PENDING),
+    ('gpdas', 'calm'),
     ('gpdas', 'steady_wind'), pytest.param('snowflake', 'calm', marks=SNOWFLAKE_CALM_PENDING),
     ('snowflake', 'steady_wind')])
 def test_lands_within_15_m(preset, scenario):
@@ -76,8 +74,8 @@ def test_wind_estimate_within_1_mps_after_the_first_full_turn():
 
 
 def test_same_seed_same_landing():
-    a = run_drop(load_params('snowflake'), load_scenario('calm'), 3).summary
-    b = run_drop(load_params('snowflake'), load_scenario('calm'), 3).summary
+    a = drop('snowflake', 'steady_wind', 1).summary          # flown by another test too
+    b = run_drop(load_params('snowflake'), load_scenario('steady_wind'), 1).summary
     assert a['landing_enu_m'] == b['landing_enu_m']
 
 
@@ -118,21 +116,21 @@ def test_a_valid_new_target_is_obeyed():
 
 
 def test_an_abort_drives_both_winches_into_their_stroke_limit_and_survives():
-    cmds = _commands([(40.0, GroundCommand('abort', sent_s=39.9, seq=1))])
-    result = run_drop(load_params('snowflake'), load_scenario('steady_wind'), 0,
+    cmds = _commands([(20.0, GroundCommand('abort', sent_s=19.9, seq=1))])
+    result = run_drop(load_params('snowflake'), load_scenario('short_hop'), 0,
                       ground_commands=cmds)
     events = [e for _, e in result.events]
     assert any('abort' in e and 'accepted' in e for e in events), events[:20]
     assert {'left_stroke_limit', 'right_stroke_limit'} <= set(events)
     brakes = result.record['brakes']
-    after = result.record['t_s'] > 50.0
+    after = result.record['t_s'] > 30.0
     assert np.all(np.isfinite(brakes)) and np.max(brakes) <= 1.0
     assert np.min(brakes[after]) > 0.99          # held at the stop until touchdown
-    assert result.summary['flight_time_s'] > 50.0
+    assert result.summary['flight_time_s'] > 30.0
 
 
 def test_cli_prints_the_summary_as_json(capsys):
-    assert sim_cli.main(['--preset', 'snowflake', '--scenario', 'calm', '--json']) == 0
+    assert sim_cli.main(['--preset', 'snowflake', '--scenario', 'short_hop', '--json']) == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out) == SUMMARY_KEYS
 
@@ -145,12 +143,17 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
     assert 'release.height_m' in capsys.readouterr().err
 
 
-@pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not yet accurate: before '
-                   'the loop took on the graph\'s transport delays seeds 0-9 missed 204, '
-                   '719, 256, 21, 299, 586, 516, 9, 464, 206 m (median ~277 m): guidance '
-                   'plans in still air until the wind estimate converges (~95 s), then '
-                   'captures the final line far too high or low, and the brake has almost '
-                   'no glide authority, so it overflies the target or lands short')
+@pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not yet accurate: with the '
+                   'final-line weave and the graph\'s transport delays seeds 0-19 missed 33, '
+                   '676, 439, 39, 577, 271, 524, 39, 452, 202, 439, 155, 200, 283, 333, 774, '
+                   '44, 542, 57, 273 m (median 278 m, p95 681 m): the final line is still '
+                   'reached hundreds of metres too high or low (the wind estimate converges '
+                   'only at ~95 s; seed 1 leaves the loiter predicting a need of 967 m at '
+                   '826 m and reaches the line ~480 m above the slope; vertical gusts of '
+                   '1-3 m/s shift the sink by +-100 m), far more than the weave (tens of '
+                   'metres) or the brake can burn, and an overflight cannot be recovered into '
+                   'the wind (half a turn costs this canopy ~170 m of height): it lands long '
+                   'or downwind')
 @pytest.mark.slow
 def test_turbulent_batch_median_within_25_m():
     misses = [run_drop(load_params('gpdas'), load_scenario('turbulent'), seed).summary['miss_m']
