@@ -51,7 +51,7 @@ guidance:
       s_turn_half_width_turn_radii: 0.5
       s_turn_min_distance_turn_radii: 2.0
       s_turn_room_turn_radii: 2.0
-      weave_final: true
+      weave_final: false
       weave_angle_rad: 0.8
       weave_final_turn_radii: 1.0
       weave_room_turn_radii: 1.0

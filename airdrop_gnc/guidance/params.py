@@ -115,11 +115,14 @@ class GuidanceParams:
     s_turn_room_turn_radii: float = _f(
         0.0, ge=0.0, doc='a new S-turn starts only this much farther out than '
                          's_turn_min_distance (room to reverse and come back to the line)')
-    weave_final: bool = _f(True, doc='on the final line, too high for the brake and too '
-                                     'close for S-turns: turn out off the line and fly '
-                                     'back (shortest path) onto its last stretch once the '
-                                     'detour has burnt the excess (closed loop on the '
-                                     'height measured)')
+    weave_final: bool = _f(False, doc='on the final line, too high for the brake and too '
+                                      'close for S-turns: turn out off the line and fly '
+                                      'back (shortest path) onto its last stretch once the '
+                                      'detour has burnt the excess (closed loop on the '
+                                      'height measured).  Off by default: its way back '
+                                      'takes the intercept\'s Dubins word, which flips on '
+                                      'near-ties, so centimetre differences in the '
+                                      'estimate change the landing by metres')
     weave_angle_rad: float = _f(0.8, gt=0.0, lt=math.pi / 2,
                                 doc='course offset from the line of the outward leg [rad]')
     weave_final_turn_radii: float = _f(

@@ -20,7 +20,7 @@ from airdrop_gnc.navigation.estimate import NavEstimate, WindEstimate
 
 PARAMS = GuidanceParams(airspeed_change_full_brake=-0.125, sink_change_full_brake=-0.135,
                         s_turn_min_distance_turn_radii=2.0, s_turn_room_turn_radii=2.0,
-                        s_turn_trigger_ratio=1.03, adapt_glide=False)
+                        s_turn_trigger_ratio=1.03, adapt_glide=False, weave_final=True)
 MISSION = Mission(loiter_radius_m=200.0, final_approach_length_m=300.0, flare_height_m=8.0)
 R_M = PARAMS.turn_radius_m
 
