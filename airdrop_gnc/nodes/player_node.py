@@ -28,6 +28,7 @@ from airdrop_gnc.traces.reader import open_bag
 from msg_adapters import graph_messages as gm
 
 PUMP_PERIOD_S = 0.001
+LINGER_S = 0.5        # wall time between the last step and the exit
 
 
 class PlayerNode(GraphNode):
@@ -77,6 +78,7 @@ class PlayerNode(GraphNode):
             raise ValueError('participants: lockstep needs at least one node to wait for')
         self.step_index = READY_STEP
         self.played_messages = 0
+        self._done_at: float | None = None
         self.waiting_since = time.monotonic()
         ack = tp.BY_NAME[tp.LOCKSTEP_ACK]
         self.create_subscription(message_class(ack.type), ack.name, self._on_ack, qos_for(ack))
@@ -130,10 +132,15 @@ class PlayerNode(GraphNode):
                             step=str(self.step_index), messages=str(self.played_messages))
 
     def _finish(self) -> None:
-        self.set_status('ok', 'played')
-        self.report('ok', 'playback finished', steps=str(self.step_index + 1),
-                    messages=str(self.played_messages))
-        self.stopped = True
+        # linger before exiting: a reliable writer destroyed at once may not have
+        # delivered its last samples to a listener that is no participant
+        if self._done_at is None:
+            self.set_status('ok', 'played')
+            self.report('ok', 'playback finished', steps=str(self.step_index + 1),
+                        messages=str(self.played_messages))
+            self._done_at = time.monotonic() + LINGER_S
+        elif time.monotonic() >= self._done_at:
+            self.stopped = True
 
     def _watchdog(self) -> None:
         if not self.lockstep or self.stopped:

@@ -151,3 +151,20 @@ def test_the_executable_exits_2_on_a_missing_bag(tmp_path):
                          timeout=60)
     assert res.returncode == 2, (res.stdout, res.stderr)
     assert 'no such bag' in res.stderr and 'path' in res.stderr
+
+
+def test_a_paced_playback_ends_with_every_message_delivered_then_exits(bag):
+    s = _Session(_domain(5), {'path': str(bag), 'lockstep': False, 'rate': 4.0,
+                              'topics': ['/sensors/baro', '/sensors/imu']})
+    try:
+        s.spin(20.0)                    # until the player stops itself
+        assert s.player.stopped, 'the player did not finish'
+        s.spin(0.2)
+    finally:
+        s.close()
+    assert [m.fluid_pressure for m in s.got['/sensors/baro']] == [9e4 + k for k in range(TICKS)]
+    assert len(s.got['/sensors/imu']) == TICKS
+    assert gm.clock_from_msg(s.got['/clock'][-1]) == pytest.approx((TICKS - 1) * TICK_S)
+    done = [st for arr in s.got['/diagnostics'] for st in arr.status
+            if st.message == 'playback finished']
+    assert done and {kv.key: kv.value for kv in done[0].values}['steps'] == str(TICKS)
