@@ -344,10 +344,27 @@ def operator_request_from_json(text) -> tuple[str, dict]:
     """(kind, fields in GNC conventions) of an operator's request to the ground station."""
     d = _parse(text)
     kind = d['kind']
-    unknown = set(d) - {'kind', 'target_enu_m', 'turn_rate_enu_radps', 'duration_s'}
+    unknown = set(d) - {'kind', 'target_enu_m', 'turn_rate_enu_radps', 'duration_s',
+                        'request_id'}
     if unknown:
         raise ValueError(f'{kind}: unknown field(s) {sorted(unknown)}')
+    _request_id(kind, d)
     return kind, _fields(kind, d)
+
+
+def operator_request_id(text) -> str:
+    """The sender's ``request_id`` of an operator request ('' when it has none); a sender
+    that repeats a request until it is confirmed gives every copy the same id."""
+    d = _parse(text)
+    return _request_id(d['kind'], d)
+
+
+def _request_id(kind: str, d: Mapping) -> str:
+    rid = d.get('request_id', '')
+    if not isinstance(rid, str) or len(rid) > 64 or ('request_id' in d and not rid):
+        raise ValueError(f'{kind}: request_id must be a non-empty string of at most 64 '
+                         f'characters, got {rid!r}')
+    return rid
 
 
 # =========================================================================== small ones

@@ -7,15 +7,20 @@ watches every node's heartbeat on ``/diagnostics`` and reports a node silent for
 ``stale_after_s`` (wall time) as STALE.
 
 ``ground_station --send '{"kind": "new_target", "target_enu_m": [east, north]}'`` is
-the operator's command line: it publishes one request and exits.  Kinds: new_target,
+the operator's command line: it publishes one request, repeating it until the ground
+station confirms it on ``/diagnostics``, and exits (0 taken, 2 refused, 1 unheard within
+``--timeout`` seconds, default 10).  Kinds: new_target,
 manual_turn (``turn_rate_enu_radps``, ``duration_s``), abort, resume_auto.
 """
 
 from __future__ import annotations
 
 import json
+import os
+import socket
 import sys
 import time
+import uuid
 
 import numpy as np
 
@@ -51,6 +56,7 @@ class GroundStationNode(GraphNode):
                                key=lambda s: s[0])
         self.seq = 0
         self.in_flight: list[tuple[float, GroundCommand]] = []
+        self._taken: set[str] = set()
         self.monitor = HealthMonitor(tuple(g('monitored')), float(g('stale_after_s')),
                                      time.monotonic(), startup_grace_s=30.0)
         diag = tp.BY_NAME[tp.DIAGNOSTICS]
@@ -70,13 +76,7 @@ class GroundStationNode(GraphNode):
 
     def step(self, tick, batch) -> None:
         for msg in batch[OPERATOR]:
-            try:
-                kind, fields = gm.operator_request_from_json(msg.data)
-            except ValueError as err:
-                self.report('warn', f'refused operator request: {err}')
-                continue
-            self._send(tick.t_s, kind, fields)
-            self.report('ok', f'operator {kind} sent at {tick.t_s:.2f} s')
+            self._take_request(tick.t_s, msg.data)
         while self.schedule and self.schedule[0][0] <= tick.t_s + 1e-9:
             _, kind, fields = self.schedule.pop(0)
             self._send(tick.t_s, kind, fields)
@@ -84,6 +84,27 @@ class GroundStationNode(GraphNode):
         self.in_flight = [(at, c) for at, c in self.in_flight if at > tick.t_s + 1e-9]
         for cmd in due:
             self.publish(UPLINK, gm.string_msg(self.types, gm.ground_command_to_json(cmd)))
+
+    def _take_request(self, t_s: float, text: str) -> None:
+        """Send an operator request once per request_id, confirming every copy received
+        on /diagnostics with that id (the sender repeats it until it hears one)."""
+        try:
+            kind, fields = gm.operator_request_from_json(text)
+            rid = gm.operator_request_id(text)
+        except ValueError as err:
+            try:
+                rid = gm.operator_request_id(text)
+            except ValueError:
+                rid = ''
+            self.report('warn', f'refused operator request: {err}', request_id=rid)
+            return
+        if rid and rid in self._taken:
+            self.report('ok', f'operator {kind} already taken', request_id=rid)
+            return
+        if rid:
+            self._taken.add(rid)
+        self._send(t_s, kind, fields)
+        self.report('ok', f'operator {kind} sent at {t_s:.2f} s', request_id=rid)
 
     def _on_diagnostics(self, msg) -> None:
         now = time.monotonic()
@@ -118,30 +139,54 @@ def _scheduled(text: str):
     return at, kind, fields
 
 
-def send(text: str, timeout_s: float = 10.0) -> int:
-    """Publish one operator request once a ground station listens; 0 when sent."""
+def send(text: str, timeout_s: float = 10.0, repeat_s: float = 0.5) -> int:
+    """Publish one operator request until the ground station confirms it on /diagnostics.
+
+    The request gets a ``request_id`` and is repeated every ``repeat_s`` until the
+    confirmation with that id arrives, so a ground station (or any other listener) that
+    matches late does not lose it; the station takes each id once.  0 when taken, 2 when
+    refused, 1 when no ground station confirmed it within ``timeout_s``.
+    """
     import rclpy
     from rclpy.node import Node
     try:
+        request = json.loads(text)
         gm.operator_request_from_json(text)
-    except ValueError as err:
+    except (ValueError, json.JSONDecodeError) as err:
         print(f'ground_station --send: {err}', file=sys.stderr)
         return 2
+    if not request.get('request_id'):
+        request['request_id'] = f'{socket.gethostname()}-{os.getpid()}-{uuid.uuid4().hex[:8]}'
+    rid, text = request['request_id'], json.dumps(request)
     rclpy.init()
     try:
         node = Node('ground_operator')
-        topic = tp.BY_NAME[OPERATOR]
+        topic, diag = tp.BY_NAME[OPERATOR], tp.BY_NAME[tp.DIAGNOSTICS]
         pub = node.create_publisher(message_class(topic.type), OPERATOR, qos_for(topic))
-        end = time.monotonic() + timeout_s
-        while pub.get_subscription_count() == 0:
-            if time.monotonic() > end:
-                print('ground_station --send: no ground station listening', file=sys.stderr)
+        replies = []
+        node.create_subscription(
+            message_class(diag.type), tp.DIAGNOSTICS,
+            lambda m: replies.extend(s for s in m.status
+                                     if any(kv.key == 'request_id' and kv.value == rid
+                                            for kv in s.values)),
+            qos_for(diag))
+        msg = gm.string_msg(_types(), text)
+        end, next_send = time.monotonic() + timeout_s, 0.0
+        while not replies:
+            now = time.monotonic()
+            if now > end:
+                print(f'ground_station --send: no ground station confirmed request {rid} '
+                      f'within {timeout_s:.0f} s', file=sys.stderr)
                 return 1
-            rclpy.spin_once(node, timeout_sec=0.05)
-        pub.publish(gm.string_msg(_types(), text))
-        end = time.monotonic() + 1.0
-        while time.monotonic() < end:      # let reliable delivery finish before leaving
-            rclpy.spin_once(node, timeout_sec=0.05)
+            if now >= next_send and pub.get_subscription_count() > 0:
+                pub.publish(msg)
+                next_send = now + repeat_s
+            rclpy.spin_once(node, timeout_sec=0.02)
+        reply = replies[0]
+        if gm.diagnostic_level(reply) != 'ok':
+            print(f'ground_station --send: {reply.message}', file=sys.stderr)
+            return 2
+        print(f'{reply.name}: {reply.message} (request {rid})')
         return 0
     finally:
         rclpy.try_shutdown()
@@ -159,7 +204,17 @@ def main(args=None) -> int:
         if i + 1 >= len(argv):
             print('ground_station --send needs a JSON request', file=sys.stderr)
             return 2
-        return send(argv[i + 1])
+        timeout_s = 10.0
+        if '--timeout' in argv:
+            j = argv.index('--timeout')
+            try:
+                timeout_s = float(argv[j + 1])
+                if not 0.0 < timeout_s < 3600.0:
+                    raise ValueError(timeout_s)
+            except (IndexError, ValueError):
+                print('ground_station --timeout needs seconds in (0, 3600)', file=sys.stderr)
+                return 2
+        return send(argv[i + 1], timeout_s)
     return run_node(GroundStationNode, argv)
 
 

@@ -419,6 +419,13 @@ def test_ground_command_refusals(text, match):
 ])
 def test_operator_requests(text, expected):
     assert gm.operator_request_from_json(text) == expected
+    assert gm.operator_request_id(text) == ''
+
+
+def test_an_operator_request_carries_its_senders_id():
+    text = '{"kind": "abort", "request_id": "host-12-ab"}'
+    assert gm.operator_request_from_json(text) == ('abort', {})
+    assert gm.operator_request_id(text) == 'host-12-ab'
 
 
 @pytest.mark.parametrize('text,match', [
@@ -428,6 +435,9 @@ def test_operator_requests(text, expected):
     ('not json', 'not valid JSON'),
     ('3', 'must be a JSON object'),
     ('{"kind": "manual_turn", "turn_rate_enu_radps": NaN, "duration_s": 1}', 'finite number'),
+    ('{"kind": "abort", "request_id": 7}', 'request_id must be a non-empty string'),
+    ('{"kind": "abort", "request_id": ""}', 'request_id must be a non-empty string'),
+    ('{"kind": "abort", "request_id": "%s"}' % ('x' * 65), 'at most 64'),
 ])
 def test_operator_request_refusals(text, match):
     with pytest.raises(ValueError, match=match):
