@@ -1,17 +1,21 @@
 """All nodes in one executor under a private rclpy context and domain id.
 
-One executor serialises every callback of seven nodes on one core (about real time
-here); the test flies the first seconds of the short_hop drop and checks the state
-against the one-process loop at the same tick.
+One executor serialises every callback of seven nodes on one core (about 2.3 times
+real time here).  One test flies the first seconds of the short_hop drop and checks the
+state against the one-process loop at the same tick; the other flies a whole
+steady_wind drop (about two minutes) and checks it lands within the GNC accuracy and
+where airdrop-sim lands.
 """
 
+import math
 import os
 
 import numpy as np
+import pytest
 
 from airdrop_gnc.graph.config import node_parameters
 from airdrop_gnc.nodes.in_process import run_in_process
-from airdrop_sim.drop.run import default_tick_s, drop_setup
+from airdrop_sim.drop.run import default_tick_s, drop_setup, run_drop
 from airdrop_sim.drop.loop import OneProcessLoop
 from airdrop_sim.model import state as st
 from airdrop_sim.model.presets import load_params
@@ -43,3 +47,20 @@ def test_all_nodes_in_one_executor_fly_the_one_process_loop():
     dx = out['state'] - x
     assert np.max(np.abs(dx[st.JOINT_POSITION_NED])) < 0.005, dx
     assert np.max(np.abs(dx[st.JOINT_VELOCITY_NED])) < 0.01, dx
+
+
+@pytest.mark.slow
+def test_a_whole_drop_in_one_executor_lands_within_15_m_into_the_wind():
+    params, scenario = load_params('snowflake'), load_scenario('steady_wind')
+    cfg = drop_setup(params, scenario)
+    parameters = node_parameters(preset='snowflake', scenario_ref='steady_wind', params=params,
+                                 scenario=scenario, config=cfg, seed=0, lockstep=True)
+    domain = (int(os.environ.get('ROS_DOMAIN_ID', '9')) + 113) % 200 + 1
+    out = run_in_process(parameters, domain, timeout_s=1200)
+    status = out['status']
+    landing = np.array([float(status['landing_east_m']), float(status['landing_north_m'])])
+    assert float(status['miss_m']) < 15.0, status
+    assert float(status['final_heading_to_wind_deg']) < 20.0, status
+    sim = run_drop(params, scenario, 0).summary
+    assert math.hypot(*(landing - sim['landing_enu_m'])) < 1.0, (status, sim)
+    assert out['touchdown_s'] == pytest.approx(sim['flight_time_s'], abs=0.05)

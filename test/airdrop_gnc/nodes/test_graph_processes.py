@@ -1,9 +1,10 @@
 """The node graph as separate processes over DDS: the same executables ros2 run starts.
 
-Each test has its own ROS_DOMAIN_ID and keeps discovery on localhost.  A one-minute drop
-(the short_hop scenario) keeps the runs short; it is too close to the target for accurate
-guidance, so these tests check the graph (equivalence with airdrop-sim, determinism,
-topics, ground commands, health), not the accuracy.
+Each test has its own ROS_DOMAIN_ID and keeps discovery on localhost.  The equivalence
+and determinism runs fly a one-minute drop (short_hop, too close to the target for
+accurate guidance).  The observed run flies a whole steady_wind drop (about three and a
+half minutes of wall time), where a new target is sent mid-flight and the drop must
+land within the GNC accuracy of it.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import pytest
 
 HERE = Path(__file__).parent
 SCENARIO = 'short_hop'
+OBSERVED_SCENARIO = 'steady_wind'
 PRESET = 'snowflake'
 
 pytestmark = pytest.mark.slow
@@ -104,8 +106,9 @@ def _t(msg) -> float:
 
 @pytest.fixture(scope='module')
 def observed(tmp_path_factory):
-    """A lockstep drop watched by a probe; a new target is sent mid-flight from the
-    ground station's command line; after touchdown the winch is killed."""
+    """A lockstep steady_wind drop watched by a probe; a new target 141 m from the first
+    is sent at 20 s (homing) from the ground station's command line; after touchdown
+    the winch is killed."""
     from airdrop_gnc.graph.config import NODES, node_parameters, write_params_files
     from airdrop_gnc.graph.processes import NodeProcess, graph_environment, stop_all
     from airdrop_sim.drop.run import drop_setup
@@ -115,18 +118,18 @@ def observed(tmp_path_factory):
 
     run_dir = tmp_path_factory.mktemp('observed')
     domain = _domain(3)
-    params, scenario = load_params(PRESET), load_scenario(SCENARIO)
-    parameters = node_parameters(preset=PRESET, scenario_ref=SCENARIO, params=params,
+    params, scenario = load_params(PRESET), load_scenario(OBSERVED_SCENARIO)
+    parameters = node_parameters(preset=PRESET, scenario_ref=OBSERVED_SCENARIO, params=params,
                                  scenario=scenario, config=drop_setup(params, scenario),
                                  seed=0, lockstep=True)
     files = write_params_files(parameters, run_dir)
     env = graph_environment(domain)
     probe = _Probe(domain)
     procs = [NodeProcess(n, files[n], env, run_dir / f'{n}.log') for n in NODES]
-    out = {'new_target_enu_m': [-60.0, 40.0]}
+    out = {'new_target_enu_m': [100.0, -100.0]}
     try:
         sent = False
-        end = time.monotonic() + 600
+        end = time.monotonic() + 1200
         touchdown = None
         while touchdown is None:
             probe.spin(0.2)
@@ -134,7 +137,7 @@ def observed(tmp_path_factory):
             assert time.monotonic() < end, 'no touchdown'
             clock = probe.msgs['/clock']
             t_sim = gm.clock_from_msg(clock[-1]) if clock else 0.0
-            if not sent and t_sim > 10.0:
+            if not sent and t_sim > 20.0:
                 req = json.dumps({'kind': 'new_target', 'target_enu_m': out['new_target_enu_m']})
                 res = subprocess.run(_ground_send_command(req), env=env,
                                      capture_output=True, text=True, timeout=60)
@@ -216,8 +219,7 @@ def test_a_ground_station_command_changes_the_target_and_the_drop_goes_there(obs
     assert (last['target_east'], last['target_north']) == (east, north)
     td = observed['touchdown']
     landing = np.array([float(td['landing_east_m']), float(td['landing_north_m'])])
-    # the old target is the origin; the drop must end nearer the new one
-    assert np.hypot(*(landing - [east, north])) < np.hypot(*landing), landing
+    assert np.hypot(*(landing - [east, north])) < 15.0, (landing, td)
     phases = [s for arr in observed['msgs']['/diagnostics'] for s in arr.status
               if s.name == 'guidance' and 'new mission' in s.message]
     assert phases, 'guidance did not re-plan for the new mission'
