@@ -37,6 +37,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument('--scenario', default='turbulent')
     ap.add_argument('--seeds', type=seed_range, default=list(range(20)),
                     help='seeds, e.g. 0-19 (default) or 1,4,7')
+    ap.add_argument('--workers', type=int, default=None,
+                    help='processes flying drops at once (default: one per CPU)')
     ap.add_argument('--json', action='store_true')
     return ap
 
@@ -45,19 +47,16 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
 
     def body():
-        from airdrop_sim.drop.run import run_drop
-        from airdrop_sim.drop.stats import accuracy, navigation_errors
+        from airdrop_sim.drop.batch import fly_seeds
+        from airdrop_sim.drop.stats import accuracy
         params = load_params(args.preset)
         scenario = load_scenario(args.scenario)
-        drops = []
-        for seed in args.seeds:
-            r = run_drop(params, scenario, seed)
-            nav = navigation_errors(r.record)
-            drops.append({'seed': seed, **r.summary, 'navigation': nav})
-            if not args.json:
-                print(f'seed {seed:3d}: miss {r.summary["miss_m"]:6.1f} m, nav horizontal rms '
-                      f'{nav["horizontal_rms_m"]:.2f} m, wall {r.summary["wall_s"]:.1f} s',
-                      file=sys.stderr)
+
+        def landed(d):        # progress on stderr as drops land (in landing order)
+            print(f'seed {d["seed"]:3d}: miss {d["miss_m"]:6.1f} m, nav horizontal rms '
+                  f'{d["navigation"]["horizontal_rms_m"]:.2f} m, wall {d["wall_s"]:.1f} s',
+                  file=sys.stderr)
+        drops = fly_seeds(params, scenario, args.seeds, workers=args.workers, on_drop=landed)
         acc = accuracy([d['miss_m'] for d in drops])
         nav_keys = drops[0]['navigation'].keys()
         nav_mean = {k: float(np.mean([d['navigation'][k] for d in drops])) for k in nav_keys}

@@ -12,6 +12,7 @@ import pytest
 
 from airdrop_gnc.control.ground_command import GroundCommand
 from airdrop_sim.cli import sim as sim_cli
+from airdrop_sim.drop.batch import fly_seeds
 from airdrop_sim.drop.run import TimedGroundCommand, run_drop
 from airdrop_sim.model.presets import load_params
 from airdrop_sim.scenario import load_scenario
@@ -165,7 +166,7 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
                    'or downwind')
 @pytest.mark.slow
 def test_turbulent_batch_median_within_25_m():
-    misses = [run_drop(load_params('gpdas'), load_scenario('turbulent'), seed).summary['miss_m']
-              for seed in range(20)]
+    drops = fly_seeds(load_params('gpdas'), load_scenario('turbulent'), range(20))
+    misses = [d['miss_m'] for d in drops]
     print('turbulent misses', sorted(round(m, 1) for m in misses))
     assert np.median(misses) <= 25.0

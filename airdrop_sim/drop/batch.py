@@ -1,0 +1,63 @@
+"""A seeded batch of drops, flown in parallel worker processes.
+
+Each drop is deterministic for its seed, so the batch gives the same figures however
+many workers fly it.  Workers are spawned, not forked: the caller may hold threads
+(a DDS participant in a test process) that a fork would copy in an undefined state.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from typing import Callable, Optional, Sequence
+
+from airdrop_sim.model.params import ModelParams
+from airdrop_sim.scenario import Scenario
+
+__all__ = ['fly_seeds', 'default_workers']
+
+
+def default_workers() -> int:
+    """One worker per CPU this process may use."""
+    return max(1, len(os.sched_getaffinity(0)))
+
+
+def _fly(params: ModelParams, scenario: Scenario, seed: int) -> dict:
+    from airdrop_sim.drop.run import run_drop
+    from airdrop_sim.drop.stats import navigation_errors
+    r = run_drop(params, scenario, seed)
+    return {'seed': seed, **r.summary, 'navigation': navigation_errors(r.record)}
+
+
+def fly_seeds(params: ModelParams, scenario: Scenario, seeds: Sequence[int], *,
+              workers: Optional[int] = None,
+              on_drop: Optional[Callable[[dict], None]] = None) -> list[dict]:
+    """Fly ``scenario`` once per seed; one dict per drop in the order of ``seeds``: the
+    ``airdrop-sim`` summary plus ``seed`` and ``navigation`` (``navigation_errors``).
+
+    ``workers``: processes (default ``default_workers()``; 1 flies here, in this
+    process).  ``on_drop`` is called with each drop as it lands (in landing order).
+    """
+    seeds = list(seeds)
+    if not seeds:
+        raise ValueError('seeds must not be empty')
+    n = default_workers() if workers is None else int(workers)
+    if n < 1:
+        raise ValueError(f'workers must be >= 1, got {workers!r}')
+    if n == 1 or len(seeds) == 1:
+        drops = []
+        for seed in seeds:
+            drops.append(_fly(params, scenario, seed))
+            if on_drop is not None:
+                on_drop(drops[-1])
+        return drops
+    drops: list = [None] * len(seeds)
+    context = multiprocessing.get_context('spawn')
+    with ProcessPoolExecutor(max_workers=min(n, len(seeds)), mp_context=context) as pool:
+        futures = {pool.submit(_fly, params, scenario, seed): i for i, seed in enumerate(seeds)}
+        for future in as_completed(futures):
+            drops[futures[future]] = future.result()
+            if on_drop is not None:
+                on_drop(drops[futures[future]])
+    return drops

@@ -1,0 +1,40 @@
+"""A seeded batch flown in worker processes gives what one process gives, seed by seed."""
+
+import pytest
+
+from airdrop_sim.cli import batch as batch_cli
+from airdrop_sim.drop.batch import fly_seeds
+from airdrop_sim.model.presets import load_params
+from airdrop_sim.scenario import load_scenario
+
+
+def _without_wall(drop):
+    return {k: v for k, v in drop.items() if k != 'wall_s'}
+
+
+def test_two_workers_fly_the_same_drops_in_the_order_of_the_seeds():
+    params, scenario = load_params('snowflake'), load_scenario('short_hop')
+    landed = []
+    parallel = fly_seeds(params, scenario, [2, 0, 2], workers=2, on_drop=landed.append)
+    serial = fly_seeds(params, scenario, [2, 0], workers=1)
+    assert [d['seed'] for d in parallel] == [2, 0, 2]
+    assert _without_wall(parallel[0]) == _without_wall(serial[0])
+    assert _without_wall(parallel[1]) == _without_wall(serial[1])
+    assert _without_wall(parallel[2]) == _without_wall(serial[0])
+    assert sorted(d['seed'] for d in landed) == [0, 2, 2]
+    assert parallel[0]['miss_m'] != parallel[1]['miss_m']     # the seeds do differ
+
+
+@pytest.mark.parametrize('kwargs,match', [({'workers': 0}, 'workers must be >= 1'),
+                                          ({'workers': -2}, 'workers must be >= 1')])
+def test_bad_batches_are_refused(kwargs, match):
+    params, scenario = load_params('snowflake'), load_scenario('short_hop')
+    with pytest.raises(ValueError, match=match):
+        fly_seeds(params, scenario, [0], **kwargs)
+    with pytest.raises(ValueError, match='seeds must not be empty'):
+        fly_seeds(params, scenario, [], workers=1)
+
+
+def test_the_batch_command_names_a_bad_worker_count(capsys):
+    assert batch_cli.main(['--scenario', 'short_hop', '--seeds', '0', '--workers', '0']) == 2
+    assert 'workers must be >= 1' in capsys.readouterr().err
