@@ -153,10 +153,10 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
 
 
 @pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not yet accurate: with the '
-                   'graph\'s transport delays and the final-line weave on (off by default) '
-                   'seeds 0-19 missed 33, '
-                   '676, 439, 39, 577, 271, 524, 39, 452, 202, 439, 155, 200, 283, 333, 774, '
-                   '44, 542, 57, 273 m (median 278 m, p95 681 m): the final line is still '
+                   'graph\'s transport delays (defaults: the final-line weave off) seeds '
+                   '0-19 missed 42, 676, 439, 10, 577, 271, 702, 11, 452, 202, 507, 155, 200, '
+                   '283, 333, 774, 44, 542, 57, 273 m (median 278 m, p95 706 m): the final '
+                   'line is still '
                    'reached hundreds of metres too high or low (the wind estimate converges '
                    'only at ~95 s; seed 1 leaves the loiter predicting a need of 967 m at '
                    '826 m and reaches the line ~480 m above the slope; vertical gusts of '
