@@ -652,12 +652,9 @@ def _final_approach(state: GuidanceState, ctx: _Ctx):
             # is the line itself, so take it from a wider corridor
             along = _on_line(ctx, approach, wide=True)
         if state.final_turn_sign and along is None:
-            done = _final_turn(state, ctx, approach)
+            state, done, along = _fly_committed_turn(state, ctx, approach)
             if done is not None:
                 return done
-            # the turn is through at the pose ahead: its rate is still dying out
-            along = _on_line(ctx, approach, wide=True, heading_factor=2.0)
-            state = replace(state, final_turn_sign=0)
             if along is not None:
                 loop_back = False
         if along is not None and not loop_back:
@@ -755,6 +752,18 @@ def _final_turn(state: GuidanceState, ctx: _Ctx, approach: pl.Approach):
         f'turn onto the final line, {math.degrees(abs(eps)):.0f} deg to go, '
         f'radius {v / rate:.0f} m'))
     return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
+
+
+def _fly_committed_turn(state: GuidanceState, ctx: _Ctx, approach: pl.Approach):
+    """(state, step result, None) while the committed turn onto the line lasts; once it
+    is through, (state without the commitment, None, the distance to the flare point if
+    the wide corridor captures the line, else None)."""
+    done = _final_turn(state, ctx, approach)
+    if done is not None:
+        return state, done, None
+    # the turn is through at the pose ahead: its rate is still dying out
+    return (replace(state, final_turn_sign=0), None,
+            _on_line(ctx, approach, wide=True, heading_factor=2.0))
 
 
 def _loop_better(p: GuidanceParams, required: float, along_m: float, h_avail_m: float,
@@ -1013,11 +1022,9 @@ def _weave(state: GuidanceState, ctx: _Ctx):
         state = replace(state, weave_sign=0, weave_return=True, first_turn_sign=0)
     along = _on_line(ctx, approach)
     if state.final_turn_sign and along is None:
-        done = _final_turn(state, ctx, approach)
+        state, done, along = _fly_committed_turn(state, ctx, approach)
         if done is not None:
             return done
-        along = _on_line(ctx, approach, wide=True, heading_factor=2.0)
-        state = replace(state, final_turn_sign=0)
     if along is None and not _weave_return_flyable(ctx, approach, residual):
         # the way back onto the last stretch would take a loop (or more height than is
         # left): the cross-track law is the straightest way back to the line

@@ -15,31 +15,15 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import importlib.util
 import math
 import statistics
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+import guidance_test_kinematic_plant as kp   # conftest.py loads it
 from airdrop_gnc.guidance import PHASES, Mission
 from airdrop_gnc.guidance import planner as pl
-
-
-def load():
-    name = 'guidance_test_kinematic_plant'
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(
-            name, Path(__file__).with_name('kinematic_plant.py'))
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[name] = module
-        spec.loader.exec_module(module)
-    return sys.modules[name]
-
-
-kp = load()
 
 ACCURACY_M = 15.0
 HEADING_TOL_DEG = 20.0

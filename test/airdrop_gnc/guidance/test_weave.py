@@ -122,24 +122,10 @@ def test_weave_parameters_are_validated():
 
 # --- closed loop: the 3-DoF kinematic plant of kinematic_plant.py ----------------------------
 
-def _kinematic_plant():
-    import importlib.util
-    import sys
-    from pathlib import Path
-    name = 'guidance_test_kinematic_plant'
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(
-            name, Path(__file__).with_name('kinematic_plant.py'))
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[name] = module
-        spec.loader.exec_module(module)
-    return sys.modules[name]
-
-
 def _calm_misses(weave: bool) -> list[float]:
     """GPDAS-like plant whose brake has no glide authority, released 3 km out at 1500 m
     from 8 bearings (the closed-loop tests' gpdas_calm cases)."""
-    kp = _kinematic_plant()
+    import guidance_test_kinematic_plant as kp   # conftest.py loads it
     plant = dataclasses.replace(kp.GPDAS, airspeed_change_full_brake=-0.125,
                                 sink_change_full_brake=-0.135)
     params = kp.guidance_params_for(plant, s_turn_min_distance_turn_radii=2.0,

@@ -24,6 +24,20 @@ from airdrop_sim.scenario import load_scenario
 UNTIL_S = 2.0
 
 
+def _drop(scenario_name: str):
+    """Snowflake, seed 0, lockstep: the model, the scenario, its GNC set-up and the
+    parameters of every node."""
+    params, scenario = load_params('snowflake'), load_scenario(scenario_name)
+    cfg = drop_setup(params, scenario)
+    return params, scenario, cfg, node_parameters(
+        preset='snowflake', scenario_ref=scenario_name, params=params, scenario=scenario,
+        config=cfg, seed=0, lockstep=True)
+
+
+def _domain(offset: int) -> int:
+    return (int(os.environ.get('ROS_DOMAIN_ID', '9')) + offset) % 200 + 1
+
+
 def _loop_state(params, scenario, cfg, until_s):
     """The one-process loop stopped at ``until_s``."""
     loop = OneProcessLoop(params, scenario, 0, cfg, default_tick_s(params.integration.step_s))
@@ -33,12 +47,8 @@ def _loop_state(params, scenario, cfg, until_s):
 
 
 def test_all_nodes_in_one_executor_fly_the_one_process_loop():
-    params, scenario = load_params('snowflake'), load_scenario('short_hop')
-    cfg = drop_setup(params, scenario)
-    parameters = node_parameters(preset='snowflake', scenario_ref='short_hop', params=params,
-                                 scenario=scenario, config=cfg, seed=0, lockstep=True)
-    domain = (int(os.environ.get('ROS_DOMAIN_ID', '9')) + 101) % 200 + 1
-    out = run_in_process(parameters, domain, until_s=UNTIL_S, timeout_s=300)
+    params, scenario, cfg, parameters = _drop('short_hop')
+    out = run_in_process(parameters, _domain(101), until_s=UNTIL_S, timeout_s=300)
     t, x = _loop_state(params, scenario, cfg, out['t_s'])
     assert t == out['t_s']
     # Not bit-identical: the wire rounds stamps to the nanosecond, and the navigation
@@ -51,12 +61,8 @@ def test_all_nodes_in_one_executor_fly_the_one_process_loop():
 
 @pytest.mark.slow
 def test_a_whole_drop_in_one_executor_lands_within_15_m_into_the_wind():
-    params, scenario = load_params('snowflake'), load_scenario('steady_wind')
-    cfg = drop_setup(params, scenario)
-    parameters = node_parameters(preset='snowflake', scenario_ref='steady_wind', params=params,
-                                 scenario=scenario, config=cfg, seed=0, lockstep=True)
-    domain = (int(os.environ.get('ROS_DOMAIN_ID', '9')) + 113) % 200 + 1
-    out = run_in_process(parameters, domain, timeout_s=1200)
+    params, scenario, _, parameters = _drop('steady_wind')
+    out = run_in_process(parameters, _domain(113), timeout_s=1200)
     status = out['status']
     landing = np.array([float(status['landing_east_m']), float(status['landing_north_m'])])
     assert float(status['miss_m']) < 15.0, status
