@@ -72,6 +72,10 @@ class WindParams:
     max_heading_sigma_rad: float = _f(0.1, gt=0.0,
                                       doc='no update while the heading is this uncertain')
     gate_probability: float = _f(0.9999, gt=0.5, lt=1.0)
+    reopen_after_rejections: int = _f(
+        25, ge=1, doc='this many gated samples in a row mean the wind moved faster than '
+                      'the random walk allows (a gust, shear): the wind covariance is '
+                      'reopened just enough for the sample to pass the gate, and fused')
     converged_heading_span_rad: float = _f(math.pi, gt=0.0, le=4.0 * math.pi)
     converged_sigma_mps: float = _f(0.5, gt=0.0)
 
@@ -103,6 +107,8 @@ class WindState:
     heading_max_rad: float = 0.0
     n_fused: int = 0
     n_gated: int = 0
+    gated_run: int = 0            # gated samples in a row
+    n_reopened: int = 0           # covariance reopened after a run of gated samples
     n_invalid: int = 0
     n_skipped: int = 0            # heading too uncertain
 
@@ -148,7 +154,11 @@ def wind_step(state: WindState, inputs: WindInputs, params: WindParams,
     """Advance by ``dt_s`` [s] and fuse ``inputs`` (taken at the new time).
 
     Invalid inputs (NaN / inf) only advance time (counted ``n_invalid``); a sample
-    failing the chi-square gate is counted ``n_gated``.
+    failing the chi-square gate is counted ``n_gated``.  After
+    ``reopen_after_rejections`` gated samples in a row the filter has locked itself
+    out (its covariance too small for a wind that moved): the wind block of ``P``
+    grows by the least variance that lets the sample through the gate and the sample
+    is fused (counted ``n_reopened``) instead of the estimate staying frozen.
 
     Raises:
         ValueError: ``dt_s`` negative or not finite.
@@ -197,14 +207,28 @@ def wind_step(state: WindState, inputs: WindInputs, params: WindParams,
          + np.outer(n, n) * n_corr * (max(x[2], 0.0) * extra[1]) ** 2)
     S = H @ P @ H.T + R
     S_inv = np.linalg.inv(S)
+    reopened = 0
     if float(y @ S_inv @ y) > _gate(params.gate_probability):
-        new = replace(new, n_gated=state.n_gated + 1, since_update_s=0.0)
-        return new, _estimate(new, params)
+        if state.gated_run + 1 < params.reopen_after_rejections:
+            new = replace(new, n_gated=state.n_gated + 1, gated_run=state.gated_run + 1,
+                          since_update_s=0.0)
+            return new, _estimate(new, params)
+        # the least reopening that lets this sample through the gate: a wind-block
+        # variance c with y' (S + c I)^-1 y <= gate, so one sample moves the estimate
+        # part of the way, not all of it
+        gate = _gate(params.gate_probability)
+        c = max(0.0, float(y @ y) / gate - float(np.linalg.eigvalsh(S)[0]))
+        P = P.copy()
+        P[:2, :2] += np.eye(2) * c
+        S = H @ P @ H.T + R
+        S_inv = np.linalg.inv(S)
+        reopened = 1
     K = P @ H.T @ S_inv
     IKH = np.eye(3) - K @ H
     P = IKH @ P @ IKH.T + K @ R @ K.T
     new = replace(new, x=x + K @ y, P=0.5 * (P + P.T), since_update_s=0.0,
-                  n_fused=state.n_fused + 1)
+                  n_fused=state.n_fused + 1, gated_run=0,
+                  n_reopened=state.n_reopened + reopened)
     return new, _estimate(new, params)
 
 

@@ -157,3 +157,49 @@ def test_circle_fit_seeds_the_filter():
     state, est = wind_step(state, WindInputs(v[0], 0.0), params, 0.2)
     assert est.converged
     np.testing.assert_allclose(est.wind_ned_mps[:2], fit.wind_ned_mps[:2], atol=0.3)
+
+
+def _circling(params, wind_of_t, *, duration_s=120.0, seed=3):
+    """Circle at 6 deg/s, 15 m/s airspeed, in the wind ``wind_of_t(t)`` (N, E) [m/s];
+    50 Hz inputs with 0.1 m/s and 1 deg noise.  Returns (state, [(t, estimate)])."""
+    rng = np.random.default_rng(seed)
+    state = wind_init(params, 0.0)
+    out = []
+    for k in range(1, int(duration_s * 50) + 1):
+        t = k / 50.0
+        psi = math.radians(6.0) * t
+        vg = (np.asarray(wind_of_t(t)) + 15.0 * np.array([math.cos(psi), math.sin(psi)])
+              + rng.normal(size=2) * 0.1)
+        inputs = WindInputs(vg, psi + rng.normal() * math.radians(1.0), 0.1, math.radians(1.0))
+        state, est = wind_step(state, inputs, params, t - state.t_s)
+        out.append((t, est))
+    return state, out
+
+
+NEW_WIND_NE = (4.0, 10.0)
+
+
+def _wind_step_at_60_s(t):
+    return (0.0, 5.0) if t < 60.0 else NEW_WIND_NE
+
+
+def test_a_wind_change_beyond_the_gate_reopens_the_covariance():
+    """A 6.4 m/s step once the filter has converged: every sample fails the gate.  The
+    filter reopens after ``reopen_after_rejections`` of them (5 s at 5 Hz) and follows
+    the new wind within 10 s; without the reopening it stays frozen on the old one."""
+    state, out = _circling(WindParams(), _wind_step_at_60_s)
+    assert 1 <= state.n_reopened <= 3
+    assert all(np.linalg.norm(e.wind_ned_mps[:2] - NEW_WIND_NE) < 0.5
+               for t, e in out if t >= 70.0)
+    before = [e for t, e in out if 40.0 <= t < 60.0]
+    assert all(np.linalg.norm(e.wind_ned_mps[:2] - (0.0, 5.0)) < 0.7 for e in before)
+
+    frozen, out = _circling(WindParams(reopen_after_rejections=10 ** 9), _wind_step_at_60_s)
+    assert frozen.n_reopened == 0 and frozen.n_gated > 100
+    assert all(np.linalg.norm(e.wind_ned_mps[:2] - (0.0, 5.0)) < 0.2
+               for t, e in out if 60.0 <= t < 80.0)
+
+
+def test_a_steady_wind_never_reopens():
+    state, _ = _circling(WindParams(), lambda t: (0.0, 5.0))
+    assert state.n_reopened == 0 and state.gated_run == 0
