@@ -45,6 +45,7 @@ navigation:
       heading_error_correlation_s: 5.0
       max_heading_sigma_rad: 0.1
       gate_probability: 0.9999
+      reopen_after_rejections: 25
       converged_heading_span_rad: 3.141592653589793
       converged_sigma_mps: 0.5
     drop_zone:

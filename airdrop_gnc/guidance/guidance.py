@@ -75,6 +75,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from airdrop_gnc.guidance import pattern as pt
 from airdrop_gnc.guidance import planner as pl
 from airdrop_gnc.guidance.command import GuidanceCommand, PhaseChange
 from airdrop_gnc.guidance.mission import Mission
@@ -114,6 +115,9 @@ class GuidanceState:
     final_length_m: float | None = None          # planned final-leg length [m]
     first_turn_sign: int = 0                     # Dubins direction hysteresis
     final_turn_sign: int = 0                     # committed to the turn onto the line
+    pattern_side: int = 0                        # racetrack: +1 downwind leg right of the line
+    pattern_heading_rad: float | None = None     # racetrack: final heading latched for it
+    pattern_pass: bool = False                   # racetrack: on the line, too high, going round
     s_turn_sign: int = 0                         # 0: no S-turn
     weave_sign: int = 0                          # outward leg off the final line: its side
     weave_return: bool = False                   # flying back onto the line after it
@@ -131,6 +135,7 @@ class GuidanceState:
     loiter_radius_m: float | None = None         # effective (widened for wind)
     sink_est_mps: float | None = None            # adapted brakes-off sink rate
     last_wind_ne_mps: tuple[float, float] | None = None   # last converged wind estimate
+    wind_mean_ne_mps: tuple[float, float] | None = None   # its low-pass (racetrack heading)
     air_course_rad: float | None = None          # course of the air-relative velocity
     turn_rate_est_radps: float | None = None     # filtered rate of that course
     airspeed_est_mps: float | None = None        # adapted brakes-off airspeed
@@ -207,13 +212,24 @@ def _wind_ne(wind: WindEstimate | None) -> tuple[tuple[float, float], bool]:
 
 # --- small helpers ---------------------------------------------------------------------------
 
+def _wind_mean(state: GuidanceState, params: GuidanceParams, wind_ne, t_s: float):
+    """First-order low-pass (``wind_mean_time_s``) of the converged wind estimate."""
+    mean = state.wind_mean_ne_mps
+    if mean is None:
+        return wind_ne
+    a = min(1.0, max(0.0, t_s - state.t_last_s) / params.wind_mean_time_s)
+    return (mean[0] + a * (wind_ne[0] - mean[0]), mean[1] + a * (wind_ne[1] - mean[1]))
+
+
 def _enter(state: GuidanceState, phase: str, t_s: float, reason: str):
     state = replace(state, phase=phase, t_phase_start_s=t_s, first_turn_sign=0, s_turn_sign=0,
                     final_turn_sign=0, weave_sign=0, weave_return=False,
                     brake_trim=0.0,
                     loop_left_rad=None, loop_last_heading_rad=None, below_need_since_s=None,
                     on_final_line=False if phase in ('homing', 'energy_management')
-                    else state.on_final_line)
+                    else state.on_final_line,
+                    pattern_pass=False if phase in ('homing', 'energy_management')
+                    else state.pattern_pass)
     return state, PhaseChange(t_s=t_s, phase=phase, reason=reason)
 
 
@@ -266,7 +282,8 @@ def guidance_step(state: GuidanceState, nav: NavEstimate | None, wind: WindEstim
     wind_ne, wind_ok = _wind_ne(wind)
     wind_note = ''
     if wind_ok:
-        state = replace(state, last_wind_ne_mps=wind_ne)
+        state = replace(state, last_wind_ne_mps=wind_ne,
+                        wind_mean_ne_mps=_wind_mean(state, params, wind_ne, t_s))
     elif state.last_wind_ne_mps is not None:
         # the estimator lost convergence (its covariance grows on long straight legs): the
         # air mass has not stopped moving, keep planning with its last converged estimate
@@ -298,7 +315,7 @@ def guidance_step(state: GuidanceState, nav: NavEstimate | None, wind: WindEstim
         state = replace(state, mission=mission)
         if moved and state.phase in AIRBORNE:
             state = replace(state, approach_heading_rad=None, final_line_heading_rad=None,
-                            final_length_m=None)
+                            final_length_m=None, pattern_side=0, pattern_heading_rad=None)
             state, ch = _enter(state, 'homing', t_s,
                                f'new mission: target ({mission.target_ne_m[0]:.0f}, '
                                f'{mission.target_ne_m[1]:.0f}) m')
@@ -402,6 +419,8 @@ def _approach_heading(state: GuidanceState, ctx: _Ctx) -> float:
     the vehicle homes along the extended final line; then held."""
     if state.on_final_line and state.final_line_heading_rad is not None:
         return state.final_line_heading_rad
+    if ctx.params.terminal_pattern and state.pattern_heading_rad is not None:
+        return state.pattern_heading_rad
     wn, we = ctx.wind_ne_mps
     if math.hypot(wn, we) > ctx.params.calm_wind_mps:
         return pl.into_wind_heading(ctx.wind_ne_mps)
@@ -483,6 +502,8 @@ def _homing(state: GuidanceState, ctx: _Ctx):
                                  f'passing the final-leg entry inbound, '
                                  f'{ctx.height_m - h_need:.0f} m to burn on the line: '
                                  f'straight-in final with S-turns')
+    if p.terminal_pattern:
+        return _homing_to_pattern(state, ctx)
     cn, ce = ctx.mission.loiter_ne_m
     dn, de = cn - ctx.pos_ne_m[0], ce - ctx.pos_ne_m[1]
     dist = math.hypot(dn, de)
@@ -590,6 +611,8 @@ def _line_can_absorb(ctx: _Ctx, approach: pl.Approach, along: float) -> bool:
 
 def _energy_management(state: GuidanceState, ctx: _Ctx):
     p = ctx.params
+    if p.terminal_pattern:
+        return _racetrack(state, ctx)
     state, approach, h_need, radius = _plan_needed(state, ctx)
     below = ctx.height_m <= h_need
     since = (state.below_need_since_s if state.below_need_since_s is not None else ctx.t_s) \
@@ -619,6 +642,196 @@ def _energy_management(state: GuidanceState, ctx: _Ctx):
     state = replace(state, status=ctx.status(
         f'loiter r={radius:.0f} m, {ctx.height_m - h_need:.0f} m to burn'))
     return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
+
+
+def _pattern_approach(state: GuidanceState, ctx: _Ctx):
+    """The racetrack's final leg (its heading latched) and side; (state, approach, side)."""
+    p = ctx.params
+    heading = state.pattern_heading_rad
+    if heading is None:
+        heading = state.approach_heading_rad
+    mean = state.wind_mean_ne_mps
+    if mean is not None and math.hypot(*mean) > p.calm_wind_mps:
+        # into the mean wind; the latched heading is kept through the turbulence's
+        # swings of the estimate, not through a wind that has turned (or first converged)
+        into = pl.into_wind_heading(mean)
+        if abs(pl.wrap_pi(into - heading)) > pt.RELATCH_HEADING_RAD:
+            heading, state = into, replace(state, pattern_side=0)   # a new racetrack
+    approach = pl.make_approach(ctx.mission, p, heading, ctx.wind_ne_mps)
+    side = state.pattern_side
+    if side == 0:    # the side the vehicle is on (the loiter direction's if near the line)
+        cross = approach.cross_track_m(ctx.pos_ne_m)
+        side = ((1 if cross > 0.0 else -1) if abs(cross) > p.turn_radius_m else
+                (1 if p.loiter_direction == 'clockwise' else -1))
+    return replace(state, pattern_heading_rad=heading, pattern_side=side), approach, side
+
+
+def _homing_to_pattern(state: GuidanceState, ctx: _Ctx):
+    """Home on the upwind end of the racetrack's downwind leg; its final heading is the
+    one planned at each step until the racetrack begins (then latched)."""
+    p = ctx.params
+    state, approach, side = _pattern_approach(replace(state, pattern_heading_rad=None), ctx)
+    en, ee = pt.entry_ne_m(approach, p, side)
+    dn, de = en - ctx.pos_ne_m[0], ee - ctx.pos_ne_m[1]
+    dist = math.hypot(dn, de)
+    near_leg = (abs(pt.offset_from_leg_m(approach, p, side, ctx.pos_ne_m)) <= p.turn_radius_m
+                and approach.along_to_flare_m(ctx.pos_ne_m)
+                >= -pt.ENTRY_UPWIND_TURN_RADII * p.turn_radius_m)
+    capture = p.homing_capture_turn_radii * p.turn_radius_m
+    if dist <= capture or near_leg:
+        where = (f'{dist:.0f} m from the racetrack entry (<= {capture:.0f} m)'
+                 if dist <= capture else 'beside the downwind leg')
+        state, ch = _enter(state, 'energy_management', ctx.t_s,
+                           f'{where}, {ctx.height_m - state.height_needed_m:.0f} m to burn: '
+                           f'racetrack, downwind leg on the '
+                           f'{"right" if side > 0 else "left"} of the final line')
+        state, cmd, more = _racetrack(state, ctx)
+        return state, cmd, (ch,) + more
+    state = replace(state, pattern_heading_rad=None)
+    course = math.atan2(de, dn)
+    psi_d = pl.heading_for_course(course, p.airspeed_mps, ctx.wind_ne_mps)
+    turn = _heading_turn(psi_d, ctx.heading_rad, p)
+    state = replace(state, status=ctx.status(f'homing, {dist:.0f} m to the racetrack entry'))
+    return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
+
+
+def _leg_start_pose(approach: pl.Approach, p: GuidanceParams, side: int):
+    """Where the downwind leg begins, heading down it."""
+    return pt.entry_ne_m(approach, p, side) + (approach.heading_rad + math.pi,)
+
+
+def _racetrack(state: GuidanceState, ctx: _Ctx):
+    """Energy management on the racetrack: hold the downwind leg until the turn onto the
+    final line is due (the height left meets its need), then commit to that turn.  Turned
+    away from the leg (after a pass over the target), turn back the racetrack's way."""
+    p = ctx.params
+    state, approach, side = _pattern_approach(state, ctx)
+    if state.pattern_pass:
+        return _racetrack_pass(state, ctx, approach)
+    if state.loop_left_rad is not None:
+        return _racetrack_orbit(state, ctx, side)
+    need = pt.turn_final_need(approach, p, side, ctx.plan_pose, ctx.wind_ne_mps)
+    on_leg = pt.on_leg(approach, p, side, ctx.pos_ne_m, ctx.heading_rad)
+    min_end = p.final_leg_min_fraction * approach.mission_length_m
+    pass_end = p.pattern_leg_max_factor * approach.mission_length_m
+    max_end = p.pattern_final_max_factor * approach.mission_length_m
+    low = ctx.plan_height_m <= need.height_needed_m
+    excess = ctx.plan_height_m - need.height_needed_m
+    along_end = need.along_end_m
+    state = replace(state, height_needed_m=need.height_needed_m, height_excess_m=excess,
+                    final_length_m=max(along_end, 0.0))
+    turn_in = None
+    downwind = abs(pl.wrap_pi(ctx.heading_rad - approach.heading_rad - math.pi)) <= math.pi / 2
+    if low and downwind and along_end >= min_end:
+        # low (the turn ends off the line if the leg was not reached: the committed turn
+        # tightens, or the intercept takes it from there)
+        turn_in = (f'height {ctx.plan_height_m:.0f} m <= {need.height_needed_m:.0f} m the '
+                   f'turn and a {along_end:.0f} m final leg need: turn final')
+    elif on_leg and along_end >= min_end:
+        if low:
+            turn_in = (f'height {ctx.plan_height_m:.0f} m <= {need.height_needed_m:.0f} m the '
+                       f'turn and a {along_end:.0f} m final leg need: turn final')
+        elif along_end >= pass_end and ctx.plan_height_m - pt.circuit_height_m(
+                approach, p, along_end, ctx.wind_ne_mps) >= pt.turn_final_need(
+                approach, p, side, _leg_start_pose(approach, p, side),
+                ctx.wind_ne_mps).height_needed_m:
+            # a circuit more still leaves what the turn final from the leg's start needs
+            turn_in = (f'{excess:.0f} m too high for a {along_end:.0f} m final leg, a '
+                       f'racetrack circuit more to burn it: turn in, pass over the target')
+        elif along_end >= approach.mission_length_m and pt.orbit_fits(
+                approach, p, need, ctx.plan_height_m, ctx.wind_ne_mps):
+            # the final leg is long enough: burn the excess in a 360 on the leg (it
+            # drifts with the wind, it does not fly the final leg longer)
+            state = replace(state, loop_left_rad=2.0 * math.pi,
+                            loop_last_heading_rad=ctx.heading_rad)
+            return _racetrack_orbit(state, ctx, side)
+        elif along_end >= max_end:
+            turn_in = (f'{along_end:.0f} m final leg from the turn: the longest, still '
+                       f'{excess:.0f} m high: turn final')
+    if turn_in is not None:
+        if not low and along_end < max_end:
+            state = replace(state, pattern_pass=True, final_turn_sign=side,
+                            status=ctx.status(turn_in))
+            return _racetrack_pass(state, ctx, approach)
+        state, ch = _enter(state, 'final_approach', ctx.t_s, turn_in)
+        state = replace(state, final_turn_sign=side)
+        state, cmd, more = _final_approach(state, ctx)
+        return state, cmd, (ch,) + more
+    join_need = pt.join_need_m(approach, p, side, ctx.plan_pose, min_end, ctx.wind_ne_mps)
+    if not on_leg and ctx.plan_height_m <= join_need and pl.solve_final_length(
+            ctx.plan_pose, ctx.plan_height_m, approach, ctx.wind_ne_mps, p).status != 'high':
+        state, ch = _enter(state, 'final_approach', ctx.t_s,
+                           f'height {ctx.plan_height_m:.0f} m <= {join_need:.0f} m the way '
+                           f'onto the downwind leg and the shortest final from it need: '
+                           f'intercept the line')
+        state, cmd, more = _final_approach(state, ctx)
+        return state, cmd, (ch,) + more
+    course = pt.downwind_course_rad(approach, p, side, ctx.pos_ne_m)
+    psi_d = pl.heading_for_course(course, p.airspeed_mps, ctx.wind_ne_mps)
+    if abs(pl.wrap_pi(psi_d - ctx.heading_rad)) > pt.TURN_BACK_HEADING_RAD:
+        turn, what = side * p.plan_turn_rate_radps, 'turning onto the downwind leg'
+    else:
+        turn, what = _heading_turn(psi_d, ctx.heading_rad, p), 'downwind leg'
+    along = approach.along_to_flare_m(ctx.pos_ne_m)
+    state = replace(state, status=ctx.status(
+        f'racetrack, {what}, {along:.0f} m from the flare point, '
+        f'{ctx.plan_height_m - need.height_needed_m:.0f} m above the turn final'))
+    return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
+
+
+def _racetrack_orbit(state: GuidanceState, ctx: _Ctx, side: int):
+    """A 360 on the downwind leg, turning away from the final line; then the leg again."""
+    p = ctx.params
+    left = state.loop_left_rad - abs(pl.wrap_pi(ctx.heading_rad - state.loop_last_heading_rad))
+    if left <= p.capture_heading_rad:
+        return _racetrack(replace(state, loop_left_rad=None, loop_last_heading_rad=None), ctx)
+    state = replace(state, loop_left_rad=left, loop_last_heading_rad=ctx.heading_rad,
+                    status=ctx.status(f'racetrack, 360 on the downwind leg to burn height, '
+                                      f'{math.degrees(left):.0f} deg to go'))
+    return state, _command(ctx.t_s, state, p, -side * p.plan_turn_rate_radps, 0.0, None,
+                           p.brake_sym_max), ()
+
+
+def _racetrack_pass(state: GuidanceState, ctx: _Ctx, approach: pl.Approach):
+    """The racetrack's leg upwind, along the final line over the target (too high for a
+    final from the downwind leg, high enough for another circuit): turn onto it, fly it
+    at the steepest glide, and past the upwind end turn back onto the downwind leg.  If
+    the brake can take what is left from here, it becomes the final approach."""
+    p = ctx.params
+    if state.final_turn_sign:
+        done = _final_turn(state, ctx, approach)
+        if done is not None:
+            return done
+        state = replace(state, final_turn_sign=0)
+    along = approach.along_to_flare_m(ctx.pos_ne_m)
+    cross = approach.cross_track_m(ctx.pos_ne_m)
+    h_avail = ctx.height_m - ctx.mission.flare_height_m
+    if along < -pt.ENTRY_UPWIND_TURN_RADII * p.turn_radius_m:
+        return _racetrack(replace(state, pattern_pass=False), ctx)   # round again
+    if along > 0.0 and h_avail > 0.0:
+        required = along / h_avail
+        _, glide_steep = pl.final_glide_brake(required, approach.heading_rad,
+                                              ctx.wind_ne_mps, p)
+        if required >= glide_steep and abs(cross) <= p.capture_cross_track_turn_radii \
+                * p.turn_radius_m:
+            state = replace(state, pattern_pass=False, on_final_line=True,
+                            final_line_heading_rad=approach.heading_rad, final_length_m=along)
+            state, ch = _enter(state, 'final_approach', ctx.t_s,
+                               f'passing over the target {along:.0f} m out at {h_avail:.0f} m: '
+                               f'within what the brake can steepen, final')
+            state, cmd, more = _final_line(state, ctx)
+            return state, cmd, (ch,) + more
+    w_along = (math.cos(approach.heading_rad) * ctx.wind_ne_mps[0]
+               + math.sin(approach.heading_rad) * ctx.wind_ne_mps[1])
+    brake = pl.s_turn_brake(p, w_along)
+    course = approach.heading_rad - math.atan(cross / (p.line_lookahead_turn_radii
+                                                      * p.turn_radius_m))
+    psi_d = pl.heading_for_course(course, p.airspeed_at(brake), ctx.wind_ne_mps)
+    turn = _heading_turn(psi_d, ctx.heading_rad, p)
+    state = replace(state, status=ctx.status(
+        f'racetrack, pass over the target {h_avail:.0f} m high, {along:.0f} m from the '
+        f'flare point: round again'))
+    return state, _command(ctx.t_s, state, p, turn, brake, psi_d, p.brake_sym_max), ()
 
 
 def _choose_path(paths, prev_sign: int, tol_m: float):
@@ -829,10 +1042,12 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
     if along < -r and h_avail > p.sink_rate_mps * math.pi * r / p.airspeed_mps:
         # past the flare point with the height for a turn back (the line was flown too
         # high: a wind-estimate error, a gust): back to the loiter, re-plan from there
-        state = replace(state, final_line_heading_rad=None, final_length_m=None)
+        state = replace(state, final_line_heading_rad=None, final_length_m=None,
+                        pattern_heading_rad=None, pattern_pass=False)
+        again = 'round the racetrack again' if p.terminal_pattern else 'back to the loiter'
         state, ch = _enter(state, 'energy_management', ctx.t_s,
                            f'{-along:.0f} m past the flare point, {h_avail:.0f} m high: '
-                           f'back to the loiter')
+                           f'{again}')
         state, cmd, more = _energy_management(state, ctx)
         return state, cmd, (ch,) + more
     if along <= 0.0 or h_avail <= 0.0:
@@ -842,7 +1057,7 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
         brake, glide_max = pl.final_glide_brake(required, line_heading, ctx.wind_ne_mps, p)
     w_along = (math.cos(line_heading) * ctx.wind_ne_mps[0]
                + math.sin(line_heading) * ctx.wind_ne_mps[1])
-    if required > 0.0 and along > p.loop_min_distance_turn_radii * r and \
+    if not p.terminal_pattern and required > 0.0 and along > p.loop_min_distance_turn_radii * r and \
             _loop_better(p, required, along, h_avail, w_along, glide_0=pl.ground_speed_along(
                 p.airspeed_mps, ctx.wind_ne_mps, line_heading) / p.sink_rate_mps):
         # even the widest S-turns leave it far too high: a 360 (drifting back downwind)

@@ -115,6 +115,28 @@ class GuidanceParams:
     s_turn_room_turn_radii: float = _f(
         0.0, ge=0.0, doc='a new S-turn starts only this much farther out than '
                          's_turn_min_distance (room to reverse and come back to the line)')
+    terminal_pattern: bool = _f(
+        False, doc='energy management on a racetrack instead of the loiter: a downwind '
+                   'leg two turn radii beside the final line, turned onto it (180 deg) '
+                   'where the height left meets what the turn and the final leg from '
+                   'its end need; too high over the target, the racetrack goes round '
+                   'again')
+    wind_mean_time_s: float = _f(
+        30.0, gt=0.0, doc='racetrack: its final heading is into the wind estimate '
+                          'low-passed with this time constant [s] (turbulence swings '
+                          'the estimate itself by tens of degrees)')
+    pattern_leg_max_factor: float = _f(
+        1.5, ge=1.0, doc='racetrack: the downwind leg ends (turn final, high) where the final '
+                         'leg from the turn would be this multiple of the mission length')
+    pattern_final_max_factor: float = _f(
+        4.0, ge=1.0, doc='racetrack: too high for another circuit, the downwind leg goes on '
+                         'until the final leg from the turn would be this multiple of the '
+                         'mission length (then turn final, high)')
+    pattern_final_margin: float = _f(
+        0.1, ge=0.0, le=1.0, doc='racetrack: the turn final is planned for a final leg '
+                                 'that much (fraction) steeper than predicted: arriving '
+                                 'high, S-turns and the brake can burn it; low, nothing '
+                                 'can make it up')
     weave_final: bool = _f(False, doc='on the final line, too high for the brake and too '
                                       'close for S-turns: turn out off the line and fly '
                                       'back (shortest path) onto its last stretch once the '

@@ -73,12 +73,12 @@ GROUPS = ('gpdas_calm', 'gpdas_wind5', 'snowflake_calm', 'snowflake_wind5',
           'snowflake_close_calm')
 
 
-def fly_case(case: Case, **kw):
+def fly_case(case: Case, racetrack: bool = False, **kw):
     b = math.radians(case.bearing_deg)
     tn, te = case.mission.target_ne_m
     start = (tn + case.distance_m * math.cos(b), te + case.distance_m * math.sin(b))
     heading = b + math.pi + math.radians(case.heading_offset_deg)
-    params = kp.guidance_params_for(case.plant)
+    params = dataclasses.replace(kp.guidance_params_for(case.plant), terminal_pattern=racetrack)
     flight = kp.fly(case.plant, params, case.mission, start, case.height_m, heading,
                     kp.steady_wind(case.wind_ne_mps), **kw)
     return flight, params
@@ -282,3 +282,81 @@ def test_log_wind_shear(plant, mission, distance, height, wind_from_deg):
     f = kp.fly(plant, params, mission, (distance * math.cos(b), distance * math.sin(b)),
                height, b + math.pi, log_shear(5.0, wind_from_deg))
     assert f.miss_m(mission.target_ne_m) <= ACCURACY_M
+
+
+# --- energy management on the racetrack (terminal_pattern) ---------------------------------
+# The same releases; and GPDAS releases 600 m out with 1500 m and 2500 m to burn, which take
+# 360s on the downwind leg and passes over the target before the turn final.  Measured
+# when written: every landing of the groups within 1.6 m (Snowflake close-in: 10 m), the
+# high ones within 1.6 m.
+
+@functools.lru_cache(maxsize=None)
+def racetrack_flights(group):
+    return [fly_case(c, racetrack=True) + (c,) for c in _cases(group)]
+
+
+HIGH_CASES = [Case(kp.GPDAS, GPDAS_MISSION, 30, 600, h, 0, w)
+              for h in (1500.0, 2500.0) for w in ((0.0, 0.0), wind_from(5.0, 200.0))]
+
+
+@functools.lru_cache(maxsize=None)
+def racetrack_high_flights():
+    return tuple(fly_case(c, racetrack=True) + (c,) for c in HIGH_CASES)
+
+
+@pytest.mark.parametrize('group', GROUPS)
+def test_racetrack_lands_within_15_m(group):
+    m = [f.miss_m(c.mission.target_ne_m) for f, _, c in racetrack_flights(group)]
+    assert all(f.landed for f, _, _ in racetrack_flights(group))
+    assert max(m) <= ACCURACY_M, m
+
+
+@pytest.mark.parametrize('group', GROUPS)
+def test_racetrack_manages_the_energy_then_one_turn_final(group):
+    for f, _, c in racetrack_flights(group):
+        assert f.phases[0] == 'homing' and f.phases[-2:] == ['flare', 'landed'], f.phases
+        assert len(set(f.phases)) == len(f.phases), f.phases
+        if 'energy_management' in f.phases:
+            i = f.phases.index('energy_management')
+            assert 'racetrack' in f.changes[i].reason, f.changes[i].reason
+            assert not any(s.status.startswith('loiter') for s in f.states)
+        if 'wind' in group:
+            into = math.atan2(-c.wind_ne_mps[1], -c.wind_ne_mps[0])
+            err = math.degrees(abs(math.remainder(f.touchdown_heading_rad - into, 2 * math.pi)))
+            assert err <= HEADING_TOL_DEG, (c, err)
+
+
+def _racetrack_burns(f):
+    """(passes over the target, 360s on the downwind leg) of a flight."""
+    passes = sum(1 for a, b in zip(f.states, f.states[1:])
+                 if not a.pattern_pass and b.pattern_pass)
+    orbits = sum(1 for a, b in zip(f.states, f.states[1:])
+                 if a.loop_left_rad is None and b.loop_left_rad is not None
+                 and b.phase == 'energy_management')
+    return passes, orbits
+
+
+def test_racetrack_burns_a_large_excess_on_the_leg_and_over_the_target():
+    """1500 m and 2500 m from 600 m out: the excess goes in 360s on the downwind leg
+    and, in the wind (where a 360 drifts the leg 370 m farther out), passes over the
+    target; more of them from 2500 m.  Then one turn final onto a final leg of less
+    than twice the mission's 300 m, and the landing within 2 m; every command finite
+    and within its limits.  (Measured: calm 4 and 8 360s; wind 1 pass + 1 360 and
+    2 + 2; final legs 387-611 m.)"""
+    burns = {}
+    for f, params, c in racetrack_high_flights():
+        passes, orbits = _racetrack_burns(f)
+        burns[(c.height_m, c.wind_ne_mps)] = passes + orbits
+        if c.wind_ne_mps != (0.0, 0.0):
+            assert passes >= 1, (c, passes, orbits)
+        assert f.phases.count('final_approach') == 1, f.phases
+        k = next(j for j, s in enumerate(f.states) if s.on_final_line)
+        assert f.states[k].final_length_m <= 2.0 * c.mission.final_approach_length_m + 50.0
+        assert f.miss_m(c.mission.target_ne_m) <= 2.0, (c, f.miss_m(c.mission.target_ne_m))
+        for cmd in f.commands:
+            assert math.isfinite(cmd.turn_rate_demand_radps) and math.isfinite(cmd.brake_sym)
+            assert abs(cmd.turn_rate_demand_radps) <= params.turn_rate_limit_radps
+            cap = 1.0 if cmd.phase in ('flare', 'landed') else params.brake_sym_max
+            assert 0.0 <= cmd.brake_sym <= cap
+    for wind in {w for _, w in burns}:
+        assert 1 <= burns[(1500.0, wind)] < burns[(2500.0, wind)], burns
