@@ -51,11 +51,11 @@ guidance:
       s_turn_half_width_turn_radii: 0.5
       s_turn_min_distance_turn_radii: 2.0
       s_turn_room_turn_radii: 2.0
-      terminal_pattern: false
+      terminal_pattern: true
       wind_mean_time_s: 30.0
       pattern_leg_max_factor: 1.5
       pattern_final_max_factor: 4.0
-      pattern_final_margin: 0.1
+      pattern_headwind_margin: 0.25
       weave_final: false
       weave_angle_rad: 0.8
       weave_final_turn_radii: 1.0

@@ -132,11 +132,12 @@ class GuidanceParams:
         4.0, ge=1.0, doc='racetrack: too high for another circuit, the downwind leg goes on '
                          'until the final leg from the turn would be this multiple of the '
                          'mission length (then turn final, high)')
-    pattern_final_margin: float = _f(
-        0.1, ge=0.0, le=1.0, doc='racetrack: the turn final is planned for a final leg '
-                                 'that much (fraction) steeper than predicted: arriving '
-                                 'high, S-turns and the brake can burn it; low, nothing '
-                                 'can make it up')
+    pattern_headwind_margin: float = _f(
+        0.25, ge=0.0, le=1.0, doc='racetrack: the turn final is planned for a final leg '
+                                  'into a wind this fraction stronger than estimated '
+                                  '(the estimate is off by that much on the straight '
+                                  'legs): arriving high, S-turns and the brake burn it; '
+                                  'low, nothing makes it up')
     weave_final: bool = _f(False, doc='on the final line, too high for the brake and too '
                                       'close for S-turns: turn out off the line and fly '
                                       'back (shortest path) onto its last stretch once the '

@@ -67,6 +67,15 @@ def on_leg(approach: pl.Approach, params: GuidanceParams, side: int, pos_ne_m,
             and abs(heading_err) <= ON_LEG_HEADING_RAD)
 
 
+def final_height_m(approach: pl.Approach, params: GuidanceParams, length_m: float,
+                   wind_ne_mps) -> float:
+    """Height [m] a final leg of ``length_m`` burns, planned into a headwind
+    ``pattern_headwind_margin`` stronger than ``wind_ne_mps``."""
+    slower = params.pattern_headwind_margin * math.hypot(*wind_ne_mps)
+    speed = max(approach.ground_speed_final_mps - slower, pl.MIN_GROUND_SPEED_MPS)
+    return approach.sink_final_mps * length_m / speed
+
+
 @dataclass(frozen=True)
 class TurnFinal:
     """The turn onto the final line if begun now."""
@@ -93,7 +102,7 @@ def turn_final_need(approach: pl.Approach, params: GuidanceParams, side: int,
     moved_along = ((air_n + wind_ne_mps[0] * t_turn) * un
                    + (air_e + wind_ne_mps[1] * t_turn) * ue)
     along_end = approach.along_to_flare_m((pn, pe)) - moved_along
-    h_final = approach.final_height_m(max(along_end, 0.0)) * (1.0 + params.pattern_final_margin)
+    h_final = final_height_m(approach, params, max(along_end, 0.0), wind_ne_mps)
     h_need = (approach.flare_height_m + h_final + params.sink_rate_mps * t_turn
               + params.arrival_height_margin_m)
     return TurnFinal(height_needed_m=h_need, along_end_m=along_end, turn_time_s=t_turn)
@@ -125,7 +134,7 @@ def join_need_m(approach: pl.Approach, params: GuidanceParams, side: int, pose,
     t_join = (abs(pl.wrap_pi(course - psi)) / params.plan_turn_rate_radps
               + abs(offset_from_leg_m(approach, params, side, (pn, pe))) / params.airspeed_mps)
     t_turn = math.pi / params.plan_turn_rate_radps
-    h_final = approach.final_height_m(final_min_m) * (1.0 + params.pattern_final_margin)
+    h_final = final_height_m(approach, params, final_min_m, wind_ne_mps)
     return (approach.flare_height_m + h_final + params.sink_rate_mps * (t_join + t_turn)
             + params.arrival_height_margin_m)
 
@@ -145,6 +154,6 @@ def orbit_fits(approach: pl.Approach, params: GuidanceParams, need: TurnFinal,
     un, ue = approach.unit_ne
     w_downwind = -(un * wind_ne_mps[0] + ue * wind_ne_mps[1])
     end = max(need.along_end_m, 0.0)
-    grown = (approach.final_height_m(max(end + w_downwind * t, 0.0))
-             - approach.final_height_m(end)) * (1.0 + params.pattern_final_margin)
+    grown = (final_height_m(approach, params, max(end + w_downwind * t, 0.0), wind_ne_mps)
+             - final_height_m(approach, params, end, wind_ne_mps))
     return height_m - params.sink_rate_mps * t >= need.height_needed_m + grown

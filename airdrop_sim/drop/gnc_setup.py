@@ -49,7 +49,11 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         s_turn_room_turn_radii=2.0, entry_clearance_turn_radii=1.0,
         s_turn_trigger_ratio=1.03,
         # the turn onto the final line lags the plan (canopy + winches): commit to it
-        commit_final_turn=True)
+        commit_final_turn=True,
+        # energy management on the racetrack: one turn final whose timing is a single
+        # crossing of the height left and the need, not a re-planned Dubins intercept
+        # (seeds 0-7 of calm and steady_wind land nearer on both presets)
+        terminal_pattern=True)
     turn = TurnControllerParams(turn_rate_per_delta_a_radps=vehicle.turn_rate_per_delta_a_radps,
                                 yaw_time_constant_s=vehicle.turn_time_constant_s,
                                 delta_a_max=DELTA_A_MAX, turn_rate_limit_radps=turn_limit)

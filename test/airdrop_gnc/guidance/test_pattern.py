@@ -17,7 +17,7 @@ from airdrop_gnc.guidance import planner as pl
 
 PARAMS = GuidanceParams(airspeed_mps=15.0, sink_rate_mps=4.0, max_turn_rate_radps=0.1,
                         turn_rate_limit_radps=0.1, plan_turn_fraction=0.75,
-                        pattern_final_margin=0.0, arrival_height_margin_m=0.0)
+                        pattern_headwind_margin=0.0, arrival_height_margin_m=0.0)
 R = PARAMS.turn_radius_m
 MISSION = Mission(final_approach_length_m=300.0, flare_height_m=8.0)
 
@@ -73,17 +73,19 @@ def test_turn_final_from_the_leg_in_still_air_is_a_half_circle():
 
 def test_the_wind_carries_the_turn_and_the_margin_raises_the_need():
     """A 5 m/s wind from the north (the final is into it) drifts the turn 5 m/s x its
-    duration farther out; the final-leg margin scales the final leg's height."""
+    duration farther out; a headwind margin of 0.2 plans the final leg 1 m/s slower."""
     wind = (-5.0, 0.0)
     ap = _approach(wind)
     along = 700.0
     pose = (ap.flare_point_ne_m[0] - along, 2 * R, math.pi)
     need = pt.turn_final_need(ap, PARAMS, +1, pose, wind)
     assert need.along_end_m == pytest.approx(along + 5.0 * need.turn_time_s)
-    margin = dataclasses.replace(PARAMS, pattern_final_margin=0.2)
+    margin = dataclasses.replace(PARAMS, pattern_headwind_margin=0.2)
     more = pt.turn_final_need(ap, margin, +1, pose, wind)
+    end = need.along_end_m
     assert more.height_needed_m - need.height_needed_m == pytest.approx(
-        0.2 * ap.final_height_m(need.along_end_m))
+        ap.sink_final_mps * end / (ap.ground_speed_final_mps - 1.0) - ap.final_height_m(end))
+    assert pt.final_height_m(ap, margin, end, (0.0, 0.0)) == pytest.approx(ap.final_height_m(end))
 
 
 def test_a_heading_off_the_leg_adds_the_rest_of_the_turn():

@@ -31,28 +31,11 @@ def drop(preset, scenario, seed=0):
     return _cache[key]
 
 
-GPDAS_CALM_PENDING = pytest.mark.xfail(
-    strict=True, reason='gpdas in calm air reaches the final line 11-16 m high, its brake '
-                        'cannot steepen the still-air glide and S-turns are locked out closer '
-                        'than 4 turn radii of the flare point: seed 0 lands 42 m long.  The '
-                        'final-line weave (GuidanceParams.weave_final) lands it 8.8 m off '
-                        '(seeds 0-3: 8.8, 48.6, 38.1, 5.8 m) but is off by default: its way '
-                        'back takes the intercept\'s Dubins word, which flips on near-ties, '
-                        'and on short_hop the node graph then lands 9.3 m from airdrop-sim')
-SNOWFLAKE_CALM_PENDING = pytest.mark.xfail(
-    strict=True, reason='snowflake in calm air lands 27 m short on seed 0 (seeds 1-3: 24, 3, '
-                        '2 m), the final-line weave would not change it: after the loiter exit '
-                        'the intercept\'s receding horizon alternates between an LRL path '
-                        '(a tiny left arc first, flown as straight on) and an RSL one (turn '
-                        'right now) as the pose predicted turn_lag_s ahead swings which word is '
-                        'shortest; the flips cost path, it ends 24 m below the need and reaches '
-                        'the line 35 m outside it.  (Without the transport delays seeds 0-2 '
-                        'landed 10.5, 6.6, 10.9 m.)')
-
-
+# Seed 0 with the defaults (energy management on the racetrack) lands gpdas calm 3.8 m,
+# gpdas steady_wind 3.2 m, snowflake calm 14.8 m, snowflake steady_wind 7.7 m; seeds 0-7
+# are in the README's accuracy table.
 @pytest.mark.parametrize('preset, scenario', [
-    pytest.param('gpdas', 'calm', marks=GPDAS_CALM_PENDING),
-    ('gpdas', 'steady_wind'), pytest.param('snowflake', 'calm', marks=SNOWFLAKE_CALM_PENDING),
+    ('gpdas', 'calm'), ('gpdas', 'steady_wind'), ('snowflake', 'calm'),
     ('snowflake', 'steady_wind')])
 def test_lands_within_15_m(preset, scenario):
     s = drop(preset, scenario).summary
@@ -64,6 +47,7 @@ def test_lands_within_15_m(preset, scenario):
         assert s['final_heading_to_wind_deg'] is None
     names = [p['name'] for p in s['phases']]
     assert names[0] == 'homing' and 'final_approach' in names and 'flare' in names
+    assert any('racetrack' in reason for _, _, reason in drop(preset, scenario).phases), names
     starts = [p['start_s'] for p in s['phases']]
     assert starts == sorted(starts)
 
