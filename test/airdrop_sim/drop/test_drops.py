@@ -137,17 +137,15 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
 
 
 @pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not yet accurate: with the '
-                   'graph\'s transport delays (defaults: the final-line weave off) seeds '
-                   '0-19 missed 42, 676, 439, 10, 577, 271, 702, 11, 452, 202, 507, 155, 200, '
-                   '283, 333, 774, 44, 542, 57, 273 m (median 278 m, p95 706 m): the final '
-                   'line is still '
-                   'reached hundreds of metres too high or low (the wind estimate converges '
-                   'only at ~95 s; seed 1 leaves the loiter predicting a need of 967 m at '
-                   '826 m and reaches the line ~480 m above the slope; vertical gusts of '
-                   '1-3 m/s shift the sink by +-100 m), far more than the weave (tens of '
-                   'metres) or the brake can burn, and an overflight cannot be recovered into '
-                   'the wind (half a turn costs this canopy ~170 m of height): it lands long '
-                   'or downwind')
+                   'graph\'s transport delays and the defaults (the racetrack) seeds 0-19 '
+                   'missed 103, 233, 310, 180, 78, 114, 183, 1121, 229, 304, 674, 435, 362, '
+                   '114, 62, 251, 272, 108, 95, 64 m (median 206 m, p95 696 m; with the loiter '
+                   'and Dubins intercept median 278 m): the wind estimate is 1.3-2.6 m/s rms '
+                   'off the 20 s mean wind at the vehicle in moderate Dryden turbulence, '
+                   'against a penetration of ~8 m/s into this 7-8 m/s wind, so the turn '
+                   'final puts the final leg tens to hundreds of metres from where it was '
+                   'planned, and the brake changes this canopy\'s glide by ~7 %; vertical '
+                   'gusts of 1-3 m/s shift the sink by +-100 m')
 @pytest.mark.slow
 def test_turbulent_batch_median_within_25_m():
     drops = fly_seeds(load_params('gpdas'), load_scenario('turbulent'), range(20))
