@@ -61,6 +61,20 @@ flies that path back (the intercept's receding-horizon Dubins path and committed
 turn), or the cross-track law when the way back would take a loop or more height than is
 left, and captures the line again.
 
+With ``terminal_pattern`` energy management is the *racetrack* of ``pattern.py``
+instead of the loiter: ``homing`` -> ``energy_management`` within
+``homing_capture_turn_radii`` turn radii of the upwind end of the downwind leg (or
+beside the leg); on the leg, ``energy_management`` -> ``final_approach`` (the committed
+180 deg turn final) when the height left drops to what that turn and the final leg from
+its end need (``pattern.turn_final_need``), or, still high, when the final leg would be
+``pattern_final_max_factor`` mission lengths.  Before that the excess is burnt in 360s
+on the leg (``pattern.orbit_fits``) or in passes over the target
+(``pattern.circuit_height_m``; the pass stays in ``energy_management`` and becomes the
+final approach if on the way the brake can take what is left).  Low and off the leg,
+the intercept above takes over; past the flare point high, the racetrack goes round
+again.  The final heading is into the wind low-passed over ``wind_mean_time_s``,
+re-aimed when that mean turns more than 20 deg.
+
 Unusable navigation (``valid`` false or NaN/inf in position, velocity or heading): the
 last brake is held with wings level (turn 0), the phase does not change and
 ``state.status`` says so; a flare in progress continues its brake schedule.  Commands are
