@@ -741,11 +741,8 @@ def _racetrack(state: GuidanceState, ctx: _Ctx):
         # tightens, or the intercept takes it from there)
         turn_in = (f'height {ctx.plan_height_m:.0f} m <= {need.height_needed_m:.0f} m the '
                    f'turn and a {along_end:.0f} m final leg need: turn final')
-    elif on_leg and along_end >= min_end:
-        if low:
-            turn_in = (f'height {ctx.plan_height_m:.0f} m <= {need.height_needed_m:.0f} m the '
-                       f'turn and a {along_end:.0f} m final leg need: turn final')
-        elif along_end >= pass_end and ctx.plan_height_m - pt.circuit_height_m(
+    elif on_leg and along_end >= min_end:       # (on the leg is heading downwind: not low)
+        if along_end >= pass_end and ctx.plan_height_m - pt.circuit_height_m(
                 approach, p, along_end, ctx.wind_ne_mps) >= pt.turn_final_need(
                 approach, p, side, _leg_start_pose(approach, p, side),
                 ctx.wind_ne_mps).height_needed_m:
