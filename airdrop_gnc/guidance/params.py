@@ -126,8 +126,10 @@ class GuidanceParams:
                           'low-passed with this time constant [s] (turbulence swings '
                           'the estimate itself by tens of degrees)')
     pattern_leg_max_factor: float = _f(
-        1.5, ge=1.0, doc='racetrack: the downwind leg ends (turn final, high) where the final '
-                         'leg from the turn would be this multiple of the mission length')
+        1.5, ge=1.0, doc='racetrack: from where the final leg from the turn would be this '
+                         'multiple of the mission length, turn in for a pass over the '
+                         'target if one more circuit still leaves what the turn final '
+                         'from the leg\'s start needs')
     pattern_final_max_factor: float = _f(
         4.0, ge=1.0, doc='racetrack: too high for another circuit, the downwind leg goes on '
                          'until the final leg from the turn would be this multiple of the '
