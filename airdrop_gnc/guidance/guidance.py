@@ -111,6 +111,12 @@ FINAL_TURN_RELEASE_TURN_RADII = 2.0    # give the committed turn up this far off
 FINAL_TURN_MAX_RAD = 1.1 * math.pi   # no commitment to a loop (its end is not a tangency)
 WEAVE_SIDE_HEADING_RAD = math.radians(5.0)   # heading error that picks the weave's side
 WEAVE_RETURN_MAX_TURN_RAD = math.pi          # a return turning more is a loop: not flown
+CRAB_WIND_STALE_S = 2.0        # a crab-wind low-pass older than this restarts
+CRAB_CORRIDOR_SLOPE = 0.3      # crab reversals within this fraction of the distance left
+CRAB_MIN_HALF_WIDTH_M = 10.0   # the crab corridor's half-width, at least
+CRAB_PLAN_ANGLE_FRACTION = 0.9   # decisions count on the crab at this much of its
+                                  # largest offset
+CRAB_MIN_LOOKAHEAD_M = 15.0    # the line's lookahead shrinks with the distance, to this
 
 
 @dataclass(frozen=True)
@@ -153,6 +159,10 @@ class GuidanceState:
     air_course_rad: float | None = None          # course of the air-relative velocity
     turn_rate_est_radps: float | None = None     # filtered rate of that course
     airspeed_est_mps: float | None = None        # adapted brakes-off airspeed
+    sink_var_m2ps2: float | None = None          # variance of the vertical speed about it
+                                                 # [m^2/s^2] (the gust level)
+    crab_wind_ne_mps: tuple[float, float] | None = None   # final_crab: fast wind [m/s]
+    crab_wind_t_s: float | None = None
     status: str = 'ok'
 
 
@@ -395,23 +405,34 @@ def _adapt_glide(state: GuidanceState, params: GuidanceParams, v_down_mps: float
     a = 1.0 - math.exp(-dt / params.glide_adapt_time_s)
     b = state.command.brake_sym
     lim = params.glide_adapt_limit
+    var = state.sink_var_m2ps2
     if math.isfinite(v_down_mps) and v_down_mps > 0.0:
         meas = v_down_mps / (1.0 + params.sink_change_full_brake * b)
         sink = _clamp(sink + a * (meas - sink), (1.0 - lim) * params.sink_rate_mps,
                       (1.0 + lim) * params.sink_rate_mps)
+        a_var = 1.0 - math.exp(-dt / params.gust_sigma_time_s)
+        dev2 = (meas - sink) ** 2
+        var = dev2 if var is None else var + a_var * (dev2 - var)
     if wind_ok and math.isfinite(wind.airspeed_mps) and wind.airspeed_mps > 0.0:
         meas = wind.airspeed_mps / (1.0 + params.airspeed_change_full_brake * b)
         speed = _clamp(speed + a * (meas - speed), (1.0 - lim) * params.airspeed_mps,
                        (1.0 + lim) * params.airspeed_mps)
-    return replace(state, sink_est_mps=sink, airspeed_est_mps=speed)
+    return replace(state, sink_est_mps=sink, airspeed_est_mps=speed, sink_var_m2ps2=var)
 
 
 def _adapted(params: GuidanceParams, state: GuidanceState) -> GuidanceParams:
+    """The parameters with the sink rate and airspeed the vehicle flies, and in gusty air
+    (``final_crab``) the racetrack's sink margin raised by ``crab_gust_margin_sigmas``."""
     if state.sink_est_mps is None and state.airspeed_est_mps is None:
         return params
-    return replace(params,
-                   sink_rate_mps=state.sink_est_mps or params.sink_rate_mps,
-                   airspeed_mps=state.airspeed_est_mps or params.airspeed_mps)
+    sink = state.sink_est_mps or params.sink_rate_mps
+    margin = params.pattern_sink_margin
+    if params.final_crab and params.crab_gust_margin_sigmas > 0.0 and _gusty(state, params):
+        margin = min(1.0, margin + params.crab_gust_margin_sigmas
+                     * math.sqrt(state.sink_var_m2ps2) / sink)
+    return replace(params, sink_rate_mps=sink,
+                   airspeed_mps=state.airspeed_est_mps or params.airspeed_mps,
+                   pattern_sink_margin=margin)
 
 
 def _hold(state: GuidanceState, params: GuidanceParams, t_s: float):
@@ -823,6 +844,10 @@ def _racetrack_pass(state: GuidanceState, ctx: _Ctx, approach: pl.Approach):
         required = along / h_avail
         _, glide_steep = pl.final_glide_brake(required, approach.heading_rad,
                                               ctx.wind_ne_mps, p)
+        if p.final_crab and _gusty(state, p):
+            # in gusty air the final line's crab takes the excess down to its glide
+            glide_steep = min(glide_steep, _crab_glide_min(p, approach, along,
+                                                           ctx.wind_ne_mps))
         if required >= glide_steep and abs(cross) <= p.capture_cross_track_turn_radii \
                 * p.turn_radius_m:
             state = replace(state, pattern_pass=False, on_final_line=True,
@@ -1068,6 +1093,10 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
         brake, glide_max = pl.final_glide_brake(required, line_heading, ctx.wind_ne_mps, p)
     w_along = (math.cos(line_heading) * ctx.wind_ne_mps[0]
                + math.sin(line_heading) * ctx.wind_ne_mps[1])
+    if p.final_crab and _gusty(state, p):
+        state, turn, brake, psi_d, status = _crab(state, ctx, line_heading, along, cross,
+                                                  h_avail, required, brake)
+        return _final_line_out(state, ctx, line_heading, along, turn, brake, psi_d, status)
     if not p.terminal_pattern and required > 0.0 and along > p.loop_min_distance_turn_radii * r and \
             _loop_better(p, required, along, h_avail, w_along, glide_0=pl.ground_speed_along(
                 p.airspeed_mps, ctx.wind_ne_mps, line_heading) / p.sink_rate_mps):
@@ -1134,12 +1163,155 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
             turn = p.heading_gain_per_s * pl.wrap_pi(course - course_now)
         else:
             turn = _heading_turn(psi_d, ctx.heading_rad, p)
+    return _final_line_out(replace(state, s_turn_sign=s_sign), ctx, line_heading, along,
+                           turn, brake, psi_d, status)
+
+
+def _final_line_out(state: GuidanceState, ctx: _Ctx, line_heading: float, along: float,
+                    turn: float, brake: float, psi_d: float | None, status: str):
+    """The final line's command, with the height it needs at the brakes-off glide."""
+    p = ctx.params
     glide_0 = pl.ground_speed_along(p.airspeed_mps, ctx.wind_ne_mps, line_heading) / p.sink_rate_mps
     h_need = ctx.mission.flare_height_m + (max(along, 0.0) / glide_0 if glide_0 > 0 else 0.0)
-    state = replace(state, s_turn_sign=s_sign, final_length_m=max(along, 0.0),
+    state = replace(state, final_length_m=max(along, 0.0),
                     height_needed_m=h_need, height_excess_m=ctx.height_m - h_need,
                     status=ctx.status(status))
     return state, _command(ctx.t_s, state, p, turn, brake, psi_d, p.brake_sym_max), ()
+
+
+def _crab_glide(p: GuidanceParams, brake: float, offset_rad: float, half_width_m: float,
+                w_along_mps: float) -> float:
+    """Mean ground glide ratio along the line [m/m] crabbing at a heading offset of
+    +-``offset_rad`` from the line across a corridor ``2 half_width_m`` wide: legs at the
+    offset, reversals through twice it at the planned turn rate (in the air mass)."""
+    v = p.airspeed_at(brake)
+    sink = p.sink_at(brake)
+    if offset_rad <= 1e-6 or half_width_m <= 0.0:
+        return (v + w_along_mps) / sink
+    rate = p.plan_turn_rate_radps
+    t_leg = 2.0 * half_width_m / (v * math.sin(offset_rad))
+    t_rev = 2.0 * offset_rad / rate
+    air_along = v * math.cos(offset_rad) * t_leg + 2.0 * v * math.sin(offset_rad) / rate
+    return (air_along / (t_leg + t_rev) + w_along_mps) / sink
+
+
+def _crab_wind(state: GuidanceState, ctx: _Ctx):
+    """The wind the crab law solves with: ground velocity minus the modelled air velocity
+    along the heading, low-passed over ``crab_wind_time_s`` (the wind filter follows the
+    shear and the gusts near the ground too slowly for the last stretch).  Starts from the
+    wind estimate.  (state, wind NE [m/s])."""
+    p = ctx.params
+    prev, t_prev = state.crab_wind_ne_mps, state.crab_wind_t_s
+    if prev is None or t_prev is None or not 0.0 <= ctx.t_s - t_prev <= CRAB_WIND_STALE_S:
+        prev = ctx.wind_ne_mps
+        a = 0.0
+    else:
+        a = min(1.0, (ctx.t_s - t_prev) / p.crab_wind_time_s)
+    va = p.airspeed_at(state.command.brake_sym)
+    meas = (ctx.ground_vel_ne_mps[0] - va * math.cos(ctx.heading_rad),
+            ctx.ground_vel_ne_mps[1] - va * math.sin(ctx.heading_rad))
+    wind = (prev[0] + a * (meas[0] - prev[0]), prev[1] + a * (meas[1] - prev[1]))
+    return replace(state, crab_wind_ne_mps=wind, crab_wind_t_s=ctx.t_s), wind
+
+
+def _crab_glide_min(p: GuidanceParams, approach: pl.Approach, along_m: float,
+                    wind_ne) -> float:
+    """The flattest-burning glide along the line [m/m] the crab is counted on for, from
+    ``along_m`` before the flare point: ``CRAB_PLAN_ANGLE_FRACTION`` of the largest
+    offset, in the corridor it would fly."""
+    un, ue = approach.unit_ne
+    w_along = un * wind_ne[0] + ue * wind_ne[1]
+    half_width = max(min(p.crab_half_width_turn_radii * p.turn_radius_m,
+                         CRAB_CORRIDOR_SLOPE * along_m), CRAB_MIN_HALF_WIDTH_M)
+    return _crab_glide(p, pl.s_turn_brake(p, w_along),
+                       CRAB_PLAN_ANGLE_FRACTION * p.s_turn_max_angle_rad, half_width, w_along)
+
+
+def _gusty(state: GuidanceState, p: GuidanceParams) -> bool:
+    """Is the measured sigma of the vertical speed at least ``crab_min_gust_sigma_mps``?"""
+    return (state.sink_var_m2ps2 is not None
+            and math.sqrt(state.sink_var_m2ps2) >= p.crab_min_gust_sigma_mps)
+
+
+def _crab(state: GuidanceState, ctx: _Ctx, line_heading: float, along: float, cross: float,
+          h_avail: float, required: float, brake: float):
+    """The final line with ``final_crab`` in gusty air: where the brake alone leaves the
+    vehicle too high, crab either side of the line at the heading offset whose mean glide
+    along it (``_crab_glide``, reversals included) is the glide to the start of the last
+    ``crab_straight_s`` (flown on the line at the nominal brake, authority both ways).
+    Re-solved every step on the fast wind of ``_crab_wind``: no plan to a cut-off
+    distance (whose slope is singular near it), a gust is answered on the next step.
+    The corridor narrows with the distance left; the largest offset is what the planned
+    turn rate can take back before that last stretch, so the touchdown is on the line and
+    into the wind.  Below the brake's steepest glide: the brake (with its measured-glide
+    trim) on the line.
+    Returns (state, turn, brake, psi_d, status)."""
+    p = ctx.params
+    r = p.turn_radius_m
+    state, wind = _crab_wind(state, ctx)
+    un, ue = math.cos(line_heading), math.sin(line_heading)
+    w_along = un * wind[0] + ue * wind[1]
+    _, glide_steep = pl.final_glide_brake(max(required, 0.0), line_heading, wind, p)
+    # the largest offset: one the vehicle can still turn back from (at the planned rate,
+    # out and back) before the last ``crab_straight_s``, timed at the measured sink (an
+    # updraft near the ground leaves more time, and crabbing is what burns it)
+    sink_now = max(ctx.v_down_mps, 0.5 * p.sink_at(state.command.brake_sym))
+    t_go = h_avail / sink_now
+    angle_max = min(p.s_turn_max_angle_rad,
+                    0.5 * p.plan_turn_rate_radps * max(0.0, t_go - p.crab_straight_s))
+    # aim at the start of the last stretch, sinking as now (a negative glide: the start is
+    # behind, and into a wind stronger than the crab's along-line airspeed it drifts back)
+    b_nom = p.final_brake_sym_nominal
+    d_straight = (pl.ground_speed_along(p.airspeed_at(b_nom), wind, line_heading)
+                  * p.crab_straight_s)
+    h_straight = sink_now * p.crab_straight_s
+    if h_avail > h_straight:
+        required_crab = (along - d_straight) / (h_avail - h_straight)
+    else:
+        required_crab = float('inf')
+    if required_crab < glide_steep and angle_max > 0.0:
+        required = required_crab
+        b = pl.s_turn_brake(p, w_along)
+        half_width = max(min(p.crab_half_width_turn_radii * r,
+                             CRAB_CORRIDOR_SLOPE * max(along, d_straight)),
+                         CRAB_MIN_HALF_WIDTH_M)
+        lo, hi = 0.0, angle_max
+        if _crab_glide(p, b, hi, half_width, w_along) >= required:
+            lo = hi
+        else:
+            for _ in range(24):
+                mid = 0.5 * (lo + hi)
+                if _crab_glide(p, b, mid, half_width, w_along) > required:
+                    lo = mid
+                else:
+                    hi = mid
+        angle = lo
+        side = state.s_turn_sign or (1 if cross <= 0.0 else -1)
+        # reverse where the turn will end the leg at the half-width (the turn's own
+        # excursion taken off, but never below half of it: no reversal every step)
+        if side * cross >= max(half_width - r * (1.0 - math.cos(angle)), 0.5 * half_width):
+            side = -side
+        psi_line = pl.heading_for_course(line_heading, p.airspeed_at(b), wind)
+        psi_d = psi_line + side * angle
+        state = replace(state, s_turn_sign=side)
+        return (state, _heading_turn(psi_d, ctx.heading_rad, p), b, psi_d,
+                f'final line, crab {math.degrees(angle):.0f} deg '
+                f'{"right" if side > 0 else "left"}, glide {required:.2f} needed')
+    if required > 0.0:
+        brake, _ = pl.final_glide_brake(required, line_heading, wind, p)
+    trim = _glide_trim(state, ctx, required, brake, line_heading)
+    brake = _clamp(brake + trim, 0.0, p.brake_sym_max)
+    state = replace(state, brake_trim=trim, s_turn_sign=0)
+    lookahead = max(min(p.line_lookahead_turn_radii * r, along), CRAB_MIN_LOOKAHEAD_M)
+    course = line_heading - math.atan(cross / lookahead)
+    psi_d = pl.heading_for_course(course, p.airspeed_at(brake), wind)
+    if p.line_course_feedback and ctx.ground_speed_mps > MIN_COURSE_SPEED_MPS:
+        course_now = math.atan2(ctx.ground_vel_ne_mps[1], ctx.ground_vel_ne_mps[0])
+        turn = p.heading_gain_per_s * pl.wrap_pi(course - course_now)
+    else:
+        turn = _heading_turn(psi_d, ctx.heading_rad, p)
+    return (state, turn, brake, psi_d,
+            f'final line, glide {required:.2f} needed, brake {brake:.2f}')
 
 
 # --- weave: a detour off the final line burns the excess the brake cannot ---------------------

@@ -121,6 +121,37 @@ class GuidanceParams:
                    'where the height left meets what the turn and the final leg from '
                    'its end need; too high over the target, the racetrack goes round '
                    'again')
+    pattern_sink_margin: float = _f(
+        0.0, ge=0.0, le=1.0, doc='racetrack: the turn final and its final leg are planned '
+                                 'with a sink rate this fraction higher (guidance raises it '
+                                 'by crab_gust_margin_sigmas in gusty air)')
+    final_crab: bool = _f(
+        False, doc='in gusty air (crab_min_gust_sigma_mps), on the final line too high for '
+                   'the brake alone: crab either side of the line at the heading offset '
+                   'whose mean glide along it (reversals included) is the glide to the '
+                   'start of the last crab_straight_s, re-solved every step on a fast '
+                   'wind, instead of S-turns planned to a cut-off distance')
+    crab_min_gust_sigma_mps: float = _f(
+        0.7, ge=0.0, doc='final_crab: flown while the measured sigma of the vertical speed '
+                         'about the adapted sink rate is at least this [m/s] (smooth air: '
+                         'about 0.1-0.3, moderate turbulence: 1.4-2.3)')
+    crab_gust_margin_sigmas: float = _f(
+        0.5, ge=0.0, le=5.0, doc='final_crab, in gusty air: the racetrack plans the turn '
+                                 'final and its final leg with the sink rate raised by this '
+                                 'many measured sigmas (a downdraft on the final leg is '
+                                 'survived, the crab burns what it leaves)')
+    gust_sigma_time_s: float = _f(
+        60.0, gt=0.0, doc='time constant [s] of that vertical-speed variance')
+    crab_wind_time_s: float = _f(
+        5.0, gt=0.0, doc='final_crab: time constant [s] of the wind it solves with (ground '
+                         'velocity minus the modelled air velocity along the heading)')
+    crab_half_width_turn_radii: float = _f(
+        0.5, gt=0.0, doc='final_crab: the crab reverses at this cross-track offset (and '
+                         'within 0.3 x the distance to the flare point)')
+    crab_straight_s: float = _f(
+        20.0, ge=0.0, doc='final_crab: the last seconds of the descent [s] are flown on the '
+                          'line (the angle is limited to what the planned turn rate can '
+                          'take back before them)')
     wind_mean_time_s: float = _f(
         30.0, gt=0.0, doc='racetrack: its final heading is into the wind estimate '
                           'low-passed with this time constant [s] (turbulence swings '

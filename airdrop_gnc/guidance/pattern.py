@@ -70,10 +70,11 @@ def on_leg(approach: pl.Approach, params: GuidanceParams, side: int, pos_ne_m,
 def final_height_m(approach: pl.Approach, params: GuidanceParams, length_m: float,
                    wind_ne_mps) -> float:
     """Height [m] a final leg of ``length_m`` burns, planned into a headwind
-    ``pattern_headwind_margin`` stronger than ``wind_ne_mps``."""
+    ``pattern_headwind_margin`` stronger than ``wind_ne_mps`` and at a sink rate
+    ``pattern_sink_margin`` higher."""
     slower = params.pattern_headwind_margin * math.hypot(*wind_ne_mps)
     speed = max(approach.ground_speed_final_mps - slower, pl.MIN_GROUND_SPEED_MPS)
-    return approach.sink_final_mps * length_m / speed
+    return approach.sink_final_mps * (1.0 + params.pattern_sink_margin) * length_m / speed
 
 
 @dataclass(frozen=True)
@@ -103,7 +104,8 @@ def turn_final_need(approach: pl.Approach, params: GuidanceParams, side: int,
                    + (air_e + wind_ne_mps[1] * t_turn) * ue)
     along_end = approach.along_to_flare_m((pn, pe)) - moved_along
     h_final = final_height_m(approach, params, max(along_end, 0.0), wind_ne_mps)
-    h_need = (approach.flare_height_m + h_final + params.sink_rate_mps * t_turn
+    h_need = (approach.flare_height_m + h_final
+              + params.sink_rate_mps * (1.0 + params.pattern_sink_margin) * t_turn
               + params.arrival_height_margin_m)
     return TurnFinal(height_needed_m=h_need, along_end_m=along_end, turn_time_s=t_turn)
 

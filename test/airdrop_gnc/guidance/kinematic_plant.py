@@ -8,7 +8,8 @@ Plant state: position NED [m], heading [rad], turn rate [rad/s], symmetric brake
   lag ``turn_lag_s``;
 * brake follows the demand through a first-order lag ``brake_lag_s``;
 * horizontal velocity = airspeed(brake) (cos psi, sin psi) + wind(height);
-* sink = sink(brake); airspeed(b) = V (1 + a b), sink(b) = s (1 + c b).
+* sink = sink(brake) + gust_down(t) (an optional vertical gust, + down);
+  airspeed(b) = V (1 + a b), sink(b) = s (1 + c b).
 Exact discretisation of the lags, midpoint rule for position.
 """
 
@@ -102,9 +103,10 @@ def fly(plant: Canopy3Dof, params: GuidanceParams, mission: Mission, start_ne_m,
         start_height_m: float, start_heading_rad: float, wind=steady_wind((0.0, 0.0)),
         dt_s: float = 0.05, guidance_period_s: float = 0.25, t_max_s: float = 2000.0,
         mission_at=None, nav_fault=None, wind_converged_after_s: float = 0.0,
-        nav_noise=None) -> Flight:
+        nav_noise=None, gust_down=None) -> Flight:
     """Fly one drop.  ``mission_at(t) -> Mission`` switches missions in flight;
-    ``nav_fault(t, nav) -> nav`` corrupts the navigation input; ``nav_noise(rng)``."""
+    ``nav_fault(t, nav) -> nav`` corrupts the navigation input; ``nav_noise(rng)``;
+    ``gust_down(t) -> m/s`` a vertical gust (+ down) added to the sink."""
     x = [start_ne_m[0], start_ne_m[1], -start_height_m, start_heading_rad, 0.0, 0.0]
     flight = Flight()
     gstate = guidance_init(mission, params, 0.0)
@@ -115,15 +117,19 @@ def fly(plant: Canopy3Dof, params: GuidanceParams, mission: Mission, start_ne_m,
     k = 0
     t = 0.0
 
-    def velocity(xs):
+    def gust(t_now):
+        return 0.0 if gust_down is None else gust_down(t_now)
+
+    def velocity(xs, t_now):
         v = plant.airspeed_at(xs[5])
         wn, we = wind(-xs[2])
-        return [v * math.cos(xs[3]) + wn, v * math.sin(xs[3]) + we, plant.sink_at(xs[5])]
+        return [v * math.cos(xs[3]) + wn, v * math.sin(xs[3]) + we,
+                plant.sink_at(xs[5]) + gust(t_now)]
 
     def guide(t_now, xs):
         nonlocal gstate, cmd_turn, cmd_brake
         m = mission_at(t_now) if mission_at else mission
-        nav = _nav(t_now, xs, velocity(xs))
+        nav = _nav(t_now, xs, velocity(xs, t_now))
         if nav_fault is not None:
             nav = nav_fault(t_now, nav)
         wn, we = wind(-xs[2])
@@ -156,7 +162,7 @@ def fly(plant: Canopy3Dof, params: GuidanceParams, mission: Mission, start_ne_m,
         wn, we = wind(-d)
         n_new = n + (v * math.cos(psi_mid) + wn) * dt_s
         e_new = e + (v * math.sin(psi_mid) + we) * dt_s
-        d_new = d + plant.sink_at(b_mid) * dt_s
+        d_new = d + (plant.sink_at(b_mid) + gust(t + 0.5 * dt_s)) * dt_s
         psi_new = psi + 0.5 * (r + r_new) * dt_s
         t += dt_s
         k += 1

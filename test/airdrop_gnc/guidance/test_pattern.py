@@ -88,6 +88,18 @@ def test_the_wind_carries_the_turn_and_the_margin_raises_the_need():
     assert pt.final_height_m(ap, margin, end, (0.0, 0.0)) == pytest.approx(ap.final_height_m(end))
 
 
+def test_the_sink_margin_raises_the_turn_and_the_final_leg_alike():
+    """A sink margin of 0.5 plans the turn's sink and the final leg's 1.5 times."""
+    ap = _approach()
+    along = 700.0
+    pose = (ap.flare_point_ne_m[0] - along, 2 * R, math.pi)
+    need = pt.turn_final_need(ap, PARAMS, +1, pose, (0.0, 0.0))
+    more = pt.turn_final_need(ap, dataclasses.replace(PARAMS, pattern_sink_margin=0.5), +1,
+                              pose, (0.0, 0.0))
+    planned = need.height_needed_m - MISSION.flare_height_m
+    assert more.height_needed_m - MISSION.flare_height_m == pytest.approx(1.5 * planned)
+
+
 def test_a_heading_off_the_leg_adds_the_rest_of_the_turn():
     ap = _approach()
     pose = (ap.flare_point_ne_m[0] - 700.0, 2 * R, math.pi)
