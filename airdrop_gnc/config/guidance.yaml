@@ -52,6 +52,14 @@ guidance:
       s_turn_min_distance_turn_radii: 2.0
       s_turn_room_turn_radii: 2.0
       terminal_pattern: true
+      pattern_sink_margin: 0.0
+      final_crab: true
+      crab_min_gust_sigma_mps: 0.7
+      crab_gust_margin_sigmas: 0.5
+      gust_sigma_time_s: 60.0
+      crab_wind_time_s: 5.0
+      crab_half_width_turn_radii: 0.5
+      crab_straight_s: 20.0
       wind_mean_time_s: 30.0
       pattern_leg_max_factor: 1.5
       pattern_final_max_factor: 4.0

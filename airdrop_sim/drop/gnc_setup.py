@@ -53,7 +53,10 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         # energy management on the racetrack: one turn final whose timing is a single
         # crossing of the height left and the need, not a re-planned Dubins intercept
         # (seeds 0-7 of calm and steady_wind land nearer on both presets)
-        terminal_pattern=True)
+        terminal_pattern=True,
+        # in gusty air the final line is flown on a law re-solved every step on a fast
+        # wind (gpdas turbulent seeds 0-19: median miss 82 m instead of 206 m)
+        final_crab=True)
     turn = TurnControllerParams(turn_rate_per_delta_a_radps=vehicle.turn_rate_per_delta_a_radps,
                                 yaw_time_constant_s=vehicle.turn_time_constant_s,
                                 delta_a_max=DELTA_A_MAX, turn_rate_limit_radps=turn_limit)

@@ -137,15 +137,15 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
 
 
 @pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not yet accurate: with the '
-                   'graph\'s transport delays and the defaults (the racetrack) seeds 0-19 '
-                   'missed 103, 233, 310, 180, 78, 114, 183, 1121, 229, 304, 674, 435, 362, '
-                   '114, 62, 251, 272, 108, 95, 64 m (median 206 m, p95 696 m; with the loiter '
-                   'and Dubins intercept median 278 m): the wind estimate is 1.3-2.6 m/s rms '
-                   'off the 20 s mean wind at the vehicle in moderate Dryden turbulence, '
-                   'against a penetration of ~8 m/s into this 7-8 m/s wind, so the turn '
-                   'final puts the final leg tens to hundreds of metres from where it was '
-                   'planned, and the brake changes this canopy\'s glide by ~7 %; vertical '
-                   'gusts of 1-3 m/s shift the sink by +-100 m')
+                   'graph\'s transport delays and the defaults (racetrack, final-line crab '
+                   'in gusty air) seeds 0-19 missed 114, 56, 86, 68, 17, 37, 145, 605, 195, '
+                   '2, 674, 286, 82, 287, 64, 371, 236, 104, 119, 84 m (median 109 m, p95 '
+                   '608 m; racetrack with the planned S-turns: median 206 m; loiter and '
+                   'Dubins intercept: 278 m).  Five of the six worst are short: the turn final '
+                   'comes 600-1100 m downwind (the downwind leg carries gpdas at 23 m/s, '
+                   'the final brings it back at 8-9), on a wind estimate 1.3-2.6 m/s rms '
+                   'off; vertical gusts of sigma 1.4-2.3 m/s with a correlation of tens of '
+                   'seconds move the range of such a final by +-100 m')
 @pytest.mark.slow
 def test_turbulent_batch_median_within_25_m():
     drops = fly_seeds(load_params('gpdas'), load_scenario('turbulent'), range(20))
