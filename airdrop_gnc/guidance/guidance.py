@@ -1149,22 +1149,32 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
                 state = replace(state, on_final_line=False, weave_sign=side, weave_return=False,
                                 s_turn_sign=0, brake_trim=0.0)
                 return _weave(state, ctx)
-        trim = _glide_trim(state, ctx, required, brake, line_heading)
-        brake = _clamp(brake + trim, 0.0, p.brake_sym_max)
-        state = replace(state, brake_trim=trim)
-        lookahead = p.line_lookahead_turn_radii * r
-        course = line_heading - math.atan(cross / lookahead)
-        psi_d = pl.heading_for_course(course, p.airspeed_at(brake), ctx.wind_ne_mps)
-        status = f'final line, glide {required:.2f} needed, brake {brake:.2f}'
-        if p.line_course_feedback and ctx.ground_speed_mps > MIN_COURSE_SPEED_MPS:
-            # steer the measured ground track onto the course: no cross-track bias from
-            # an error of the wind estimate
-            course_now = math.atan2(ctx.ground_vel_ne_mps[1], ctx.ground_vel_ne_mps[0])
-            turn = p.heading_gain_per_s * pl.wrap_pi(course - course_now)
-        else:
-            turn = _heading_turn(psi_d, ctx.heading_rad, p)
+        state, turn, brake, psi_d, status = _track_line(
+            state, ctx, line_heading, cross, required, brake, ctx.wind_ne_mps,
+            p.line_lookahead_turn_radii * r)
     return _final_line_out(replace(state, s_turn_sign=s_sign), ctx, line_heading, along,
                            turn, brake, psi_d, status)
+
+
+def _track_line(state: GuidanceState, ctx: _Ctx, line_heading: float, cross: float,
+                required: float, brake: float, wind_ne, lookahead_m: float):
+    """Fly the final line: the brake plus its measured-glide trim, the cross-track law
+    (course offset atan(cross / lookahead)).  Returns (state, turn, brake, psi_d, status)."""
+    p = ctx.params
+    trim = _glide_trim(state, ctx, required, brake, line_heading)
+    brake = _clamp(brake + trim, 0.0, p.brake_sym_max)
+    state = replace(state, brake_trim=trim)
+    course = line_heading - math.atan(cross / lookahead_m)
+    psi_d = pl.heading_for_course(course, p.airspeed_at(brake), wind_ne)
+    if p.line_course_feedback and ctx.ground_speed_mps > MIN_COURSE_SPEED_MPS:
+        # steer the measured ground track onto the course: no cross-track bias from
+        # an error of the wind estimate
+        course_now = math.atan2(ctx.ground_vel_ne_mps[1], ctx.ground_vel_ne_mps[0])
+        turn = p.heading_gain_per_s * pl.wrap_pi(course - course_now)
+    else:
+        turn = _heading_turn(psi_d, ctx.heading_rad, p)
+    status = f'final line, glide {required:.2f} needed, brake {brake:.2f}'
+    return state, turn, brake, psi_d, status
 
 
 def _final_line_out(state: GuidanceState, ctx: _Ctx, line_heading: float, along: float,
@@ -1299,19 +1309,10 @@ def _crab(state: GuidanceState, ctx: _Ctx, line_heading: float, along: float, cr
                 f'{"right" if side > 0 else "left"}, glide {required:.2f} needed')
     if required > 0.0:
         brake, _ = pl.final_glide_brake(required, line_heading, wind, p)
-    trim = _glide_trim(state, ctx, required, brake, line_heading)
-    brake = _clamp(brake + trim, 0.0, p.brake_sym_max)
-    state = replace(state, brake_trim=trim, s_turn_sign=0)
+    # the lookahead shrinks with the distance left: the line is regained before the flare
     lookahead = max(min(p.line_lookahead_turn_radii * r, along), CRAB_MIN_LOOKAHEAD_M)
-    course = line_heading - math.atan(cross / lookahead)
-    psi_d = pl.heading_for_course(course, p.airspeed_at(brake), wind)
-    if p.line_course_feedback and ctx.ground_speed_mps > MIN_COURSE_SPEED_MPS:
-        course_now = math.atan2(ctx.ground_vel_ne_mps[1], ctx.ground_vel_ne_mps[0])
-        turn = p.heading_gain_per_s * pl.wrap_pi(course - course_now)
-    else:
-        turn = _heading_turn(psi_d, ctx.heading_rad, p)
-    return (state, turn, brake, psi_d,
-            f'final line, glide {required:.2f} needed, brake {brake:.2f}')
+    return _track_line(replace(state, s_turn_sign=0), ctx, line_heading, cross, required,
+                       brake, wind, lookahead)
 
 
 # --- weave: a detour off the final line burns the excess the brake cannot ---------------------
