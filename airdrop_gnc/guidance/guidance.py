@@ -111,6 +111,8 @@ FINAL_TURN_RELEASE_TURN_RADII = 2.0    # give the committed turn up this far off
 FINAL_TURN_MAX_RAD = 1.1 * math.pi   # no commitment to a loop (its end is not a tangency)
 WEAVE_SIDE_HEADING_RAD = math.radians(5.0)   # heading error that picks the weave's side
 WEAVE_RETURN_MAX_TURN_RAD = math.pi          # a return turning more is a loop: not flown
+UPWIND_PASS_HEADING_RAD = math.pi / 3.0   # pattern_upwind_pass: heading this near the line
+WIND_ID_MAX_RAD = 2.0 * math.pi   # wind_id_turn: at most this much turning
 CRAB_WIND_STALE_S = 2.0        # a crab-wind low-pass older than this restarts
 CRAB_CORRIDOR_SLOPE = 0.3      # crab reversals within this fraction of the distance left
 CRAB_MIN_HALF_WIDTH_M = 10.0   # the crab corridor's half-width, at least
@@ -162,6 +164,10 @@ class GuidanceState:
     sink_var_m2ps2: float | None = None          # variance of the vertical speed about it
                                                  # [m^2/s^2] (the gust level)
     crab_wind_ne_mps: tuple[float, float] | None = None   # final_crab: fast wind [m/s]
+    crab_sink_mps: float | None = None           # final_crab: fast sink rate [m/s]
+    wind_id: bool | None = None                  # wind_id_turn: flying it (None: undecided)
+    wind_id_turned_rad: float = 0.0              # heading turned so far
+    wind_id_last_heading_rad: float | None = None
     crab_wind_t_s: float | None = None
     status: str = 'ok'
 
@@ -516,12 +522,18 @@ def _enter_final_line(state: GuidanceState, ctx: _Ctx, approach, length_m: float
 def _homing(state: GuidanceState, ctx: _Ctx):
     p = ctx.params
     state, approach, h_need, radius = _plan_needed(state, ctx)
+    if p.terminal_pattern and p.pattern_homing_need:
+        h_need = _racetrack_entry_need_m(state, ctx)
+        state = replace(state, height_needed_m=h_need, height_excess_m=ctx.height_m - h_need)
     if ctx.height_m <= h_need:
         state, ch = _enter(state, 'final_approach', ctx.t_s,
                            f'height {ctx.height_m:.0f} m <= {h_need:.0f} m the approach needs: '
                            f'no energy to burn')
         state, cmd, more = _final_approach(state, ctx)
         return state, cmd, (ch,) + more
+    state, wind_id = _wind_id_due(state, ctx, h_need)
+    if wind_id:
+        return _wind_id(state, ctx)
     line = _straight_in(state, ctx, approach)
     if line is not None:
         return _enter_final_line(state, ctx, approach, line,
@@ -555,6 +567,60 @@ def _homing(state: GuidanceState, ctx: _Ctx):
     turn = _heading_turn(psi_d, ctx.heading_rad, p)
     state = replace(state, status=ctx.status(f'homing, {dist:.0f} m to the loiter point'))
     return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
+
+
+def _racetrack_entry_need_m(state: GuidanceState, ctx: _Ctx) -> float:
+    """Height [m] the racetrack needs from here: the way to its entry, then onto the
+    downwind leg and the turn final onto the shortest final leg (the loiter's nominal
+    approach, a Dubins path and a final leg the loiter circle lengthens, asks far more
+    in a strong wind)."""
+    p = ctx.params
+    _, approach, side = _pattern_approach(replace(state, pattern_heading_rad=None), ctx)
+    en, ee = pt.entry_ne_m(approach, p, side)
+    dn, de = en - ctx.plan_pose[0], ee - ctx.plan_pose[1]
+    speed = max(pl.ground_speed_along(p.airspeed_mps, ctx.wind_ne_mps, math.atan2(de, dn)),
+                pl.MIN_GROUND_SPEED_MPS)
+    min_end = p.final_leg_min_fraction * approach.mission_length_m
+    entry_pose = (en, ee, approach.heading_rad + math.pi)
+    return (ctx.height_m - ctx.plan_height_m + p.sink_rate_mps * math.hypot(dn, de) / speed
+            + pt.join_need_m(approach, p, side, entry_pose, min_end, ctx.wind_ne_mps))
+
+
+def _wind_id_due(state: GuidanceState, ctx: _Ctx, h_need: float):
+    """``wind_id_turn``: in gusty air before the wind estimate has ever converged, once the
+    height leaves the whole turn to spare: turn until it converges or the heading has
+    gone round ``WIND_ID_MAX_RAD``.  Decided once.  (state, due)."""
+    p = ctx.params
+    if not p.wind_id_turn or state.wind_id is False:
+        return state, False
+    if state.wind_id is None:
+        if state.last_wind_ne_mps is not None:
+            return replace(state, wind_id=False), False
+        if not _gusty(state, p):
+            return state, False             # undecided: smooth air so far
+        spare = ctx.height_m - h_need - p.sink_rate_mps * WIND_ID_MAX_RAD / p.plan_turn_rate_radps
+        state = replace(state, wind_id=spare >= 0.0)
+    due = (state.wind_id and state.last_wind_ne_mps is None
+           and state.wind_id_turned_rad < WIND_ID_MAX_RAD)
+    if state.wind_id and not due:
+        state = replace(state, wind_id=False)
+    return state, due
+
+
+def _wind_id(state: GuidanceState, ctx: _Ctx):
+    """Turn the loiter's way at the planned rate: the wind estimator needs the heading to
+    sweep before it converges, and a racetrack planned in still air is carried far off
+    by a strong wind."""
+    p = ctx.params
+    last = state.wind_id_last_heading_rad
+    turned = state.wind_id_turned_rad + (0.0 if last is None else
+                                         abs(pl.wrap_pi(ctx.heading_rad - last)))
+    lam = 1.0 if p.loiter_direction == 'clockwise' else -1.0
+    state = replace(state, wind_id_turned_rad=turned, wind_id_last_heading_rad=ctx.heading_rad,
+                    status=ctx.status(f'homing: turning to find the wind, '
+                                      f'{math.degrees(turned):.0f} deg turned'))
+    return state, _command(ctx.t_s, state, p, lam * p.plan_turn_rate_radps, 0.0, None,
+                           p.brake_sym_max), ()
 
 
 def _on_line(ctx: _Ctx, approach: pl.Approach, wide: bool = False,
@@ -745,8 +811,16 @@ def _racetrack(state: GuidanceState, ctx: _Ctx):
         return _racetrack_pass(state, ctx, approach)
     if state.loop_left_rad is not None:
         return _racetrack_orbit(state, ctx, side)
-    need = pt.turn_final_need(approach, p, side, ctx.plan_pose, ctx.wind_ne_mps)
     on_leg = pt.on_leg(approach, p, side, ctx.pos_ne_m, ctx.heading_rad)
+    if (p.pattern_upwind_pass and _gusty(state, p) and not on_leg
+            and approach.along_to_flare_m(ctx.pos_ne_m) > 0.0
+            and abs(pl.wrap_pi(ctx.heading_rad - approach.heading_rad)) <= UPWIND_PASS_HEADING_RAD):
+        # the target is ahead: turning back to the downwind leg would carry the vehicle
+        # away from it first (and the turn final from there would plan a 360)
+        state = replace(state, pattern_pass=True, final_turn_sign=0, status=ctx.status(
+            'racetrack: heading up the final line downwind of the target, pass over it'))
+        return _racetrack_pass(state, ctx, approach)
+    need = pt.turn_final_need(approach, p, side, ctx.plan_pose, ctx.wind_ne_mps)
     min_end = p.final_leg_min_fraction * approach.mission_length_m
     pass_end = p.pattern_leg_max_factor * approach.mission_length_m
     max_end = p.pattern_final_max_factor * approach.mission_length_m
@@ -1206,14 +1280,18 @@ def _crab_glide(p: GuidanceParams, brake: float, offset_rad: float, half_width_m
 
 
 def _crab_wind(state: GuidanceState, ctx: _Ctx):
-    """The wind the crab law solves with: ground velocity minus the modelled air velocity
-    along the heading, low-passed over ``crab_wind_time_s`` (the wind filter follows the
-    shear and the gusts near the ground too slowly for the last stretch).  Starts from the
-    wind estimate.  (state, wind NE [m/s])."""
+    """The wind and sink rate the crab law solves with: ground velocity minus the
+    modelled air velocity along the heading, and the vertical speed, low-passed over
+    ``crab_wind_time_s`` (the wind filter follows the shear and the gusts near the ground
+    too slowly for the last stretch; one sample of the vertical speed swings by metres
+    per second).  Starts from the wind estimate and the adapted sink rate.
+    (state, wind NE [m/s], sink [m/s])."""
     p = ctx.params
     prev, t_prev = state.crab_wind_ne_mps, state.crab_wind_t_s
-    if prev is None or t_prev is None or not 0.0 <= ctx.t_s - t_prev <= CRAB_WIND_STALE_S:
-        prev = ctx.wind_ne_mps
+    prev_sink = state.crab_sink_mps
+    if (prev is None or prev_sink is None or t_prev is None
+            or not 0.0 <= ctx.t_s - t_prev <= CRAB_WIND_STALE_S):
+        prev, prev_sink = ctx.wind_ne_mps, p.sink_at(state.command.brake_sym)
         a = 0.0
     else:
         a = min(1.0, (ctx.t_s - t_prev) / p.crab_wind_time_s)
@@ -1221,7 +1299,9 @@ def _crab_wind(state: GuidanceState, ctx: _Ctx):
     meas = (ctx.ground_vel_ne_mps[0] - va * math.cos(ctx.heading_rad),
             ctx.ground_vel_ne_mps[1] - va * math.sin(ctx.heading_rad))
     wind = (prev[0] + a * (meas[0] - prev[0]), prev[1] + a * (meas[1] - prev[1]))
-    return replace(state, crab_wind_ne_mps=wind, crab_wind_t_s=ctx.t_s), wind
+    sink = prev_sink + a * (ctx.v_down_mps - prev_sink)
+    return replace(state, crab_wind_ne_mps=wind, crab_sink_mps=sink,
+                   crab_wind_t_s=ctx.t_s), wind, sink
 
 
 def _crab_glide_min(p: GuidanceParams, approach: pl.Approach, along_m: float,
@@ -1258,14 +1338,14 @@ def _crab(state: GuidanceState, ctx: _Ctx, line_heading: float, along: float, cr
     Returns (state, turn, brake, psi_d, status)."""
     p = ctx.params
     r = p.turn_radius_m
-    state, wind = _crab_wind(state, ctx)
+    state, wind, sink_fast = _crab_wind(state, ctx)
     un, ue = math.cos(line_heading), math.sin(line_heading)
     w_along = un * wind[0] + ue * wind[1]
     _, glide_steep = pl.final_glide_brake(max(required, 0.0), line_heading, wind, p)
     # the largest offset: one the vehicle can still turn back from (at the planned rate,
-    # out and back) before the last ``crab_straight_s``, timed at the measured sink (an
+    # out and back) before the last ``crab_straight_s``, timed at the fast sink (an
     # updraft near the ground leaves more time, and crabbing is what burns it)
-    sink_now = max(ctx.v_down_mps, 0.5 * p.sink_at(state.command.brake_sym))
+    sink_now = max(sink_fast, 0.5 * p.sink_at(state.command.brake_sym))
     t_go = h_avail / sink_now
     angle_max = min(p.s_turn_max_angle_rad,
                     0.5 * p.plan_turn_rate_radps * max(0.0, t_go - p.crab_straight_s))

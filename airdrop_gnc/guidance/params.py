@@ -80,6 +80,11 @@ class GuidanceParams:
     entry_clearance_turn_radii: float = _f(
         2.0, ge=0.0, doc='the final-leg entry is kept this far from the loiter circle '
                          '(the leg is lengthened)')
+    wind_id_turn: bool = _f(
+        False, doc='in gusty air (crab_min_gust_sigma_mps) before the wind estimate has '
+                   'converged, homing turns at the planned rate until it does (at most one '
+                   'turn), where the height leaves that turn to spare: the racetrack is '
+                   'planned in the wind, not in still air')
     homing_capture_turn_radii: float = _f(
         1.0, ge=0.0, doc='homing ends this many turn radii outside the loiter circle')
 
@@ -121,6 +126,16 @@ class GuidanceParams:
                    'where the height left meets what the turn and the final leg from '
                    'its end need; too high over the target, the racetrack goes round '
                    'again')
+    pattern_upwind_pass: bool = _f(
+        False, doc='racetrack, in gusty air: off the downwind leg, downwind of the flare point and '
+                   'heading up the final line (a racetrack turned with the wind, a release '
+                   'downwind), fly the pass over the target instead of turning back '
+                   'downwind to the leg')
+    pattern_homing_need: bool = _f(
+        False, doc='racetrack: homing leaves for the final approach below the height the '
+                   'way to the racetrack entry and the shortest turn final from it need, '
+                   'not below the loiter approach\'s (a Dubins path to an entry the '
+                   'widened loiter circle pushes out, far more in a strong wind)')
     pattern_sink_margin: float = _f(
         0.0, ge=0.0, le=1.0, doc='racetrack: the turn final and its final leg are planned '
                                  'with a sink rate this fraction higher (guidance raises it '

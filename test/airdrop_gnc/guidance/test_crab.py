@@ -74,7 +74,7 @@ def height_for_glide(along_m, glide):
 
 def straight_stretch(sink=3.74):
     """Ground length [m] and height [m] of the last crab_straight_s at the nominal brake,
-    sinking at ``sink`` (what the vehicle measures)."""
+    sinking at ``sink`` (the adapted sink rate)."""
     b = PARAMS.final_brake_sym_nominal
     t = PARAMS.crab_straight_s
     return (PARAMS.airspeed_at(b) - 7.0) * t, sink * t
@@ -179,16 +179,45 @@ def test_past_the_straight_stretch_with_height_to_spare_it_drifts_back_into_the_
     assert gd._crab_glide(PARAMS, b, offset, hw, -7.0) < 0.2 * steepest
 
 
-def test_in_an_updraft_near_the_ground_the_measured_sink_leaves_time_to_crab():
-    """15 s of descent left at the model's sink (no crab), but the vehicle sinks at
-    1 m/s: 56 s left, the crab goes on."""
+def _steps_at_sink(state, along_m, height_m, sink, n):
+    """``n`` steps of 0.25 s on from the state's last one, at one vertical speed (height
+    held: one instant's law)."""
+    t = state.t_last_s + 0.25
+    for _ in range(n):
+        state, cmd, _ = guidance_step(state, nav(t, flare_point_north_m() - along_m, 0.0,
+                                                 height_m, 0.0, sink=sink),
+                                      wind_estimate(t), MISSION, PARAMS, t)
+        t += 0.25
+    return state, cmd
+
+
+def test_in_a_lasting_updraft_near_the_ground_the_fast_sink_leaves_time_to_crab():
+    """15 s of descent left at the model's sink: no crab.  Sinking at 1 m/s for five
+    crab_wind_time_s (a lasting updraft) leaves 56 s: the crab goes on; one sample of
+    it (a gust) changes nothing."""
     h = MISSION.flare_height_m + 15.0 * PARAMS.sink_at(0.0)
     state, _, _ = step(on_line_state(), 30.0, h)
     assert state.status.startswith('final line, glide'), state.status
-    state, _, _ = guidance_step(on_line_state(), nav(0.0, flare_point_north_m() - 30.0, 0.0,
-                                                     h, 0.0, sink=1.0),
-                                wind_estimate(0.0), MISSION, PARAMS, 0.0)
+    state, _ = _steps_at_sink(on_line_state(), 30.0, h, 1.0, 1)
+    assert state.status.startswith('final line, glide'), state.status
+    n = int(5 * PARAMS.crab_wind_time_s / 0.25)
+    state, _ = _steps_at_sink(on_line_state(), 30.0, h, 1.0, n)
+    assert state.crab_sink_mps == pytest.approx(1.0, abs=0.05)
     assert state.status.startswith('final line, crab'), state.status
+
+
+def test_one_gust_sample_does_not_swing_the_crab():
+    """800 m out at a glide of 1.0 needed, after 10 s at the model's sink: one sample of
+    8 m/s sink moves the offset by less than a degree (taken as it came, it moved the
+    last stretch's height by 85 m)."""
+    along, h = 800.0, height_for_glide(800.0, 1.0)
+    n = int(2 * PARAMS.crab_wind_time_s / 0.25)
+    state, cmd = _steps_at_sink(on_line_state(), along, h, 3.74, n)
+    steady, _ = _steps_at_sink(state, along, h, 3.74, 1)
+    gust, _ = _steps_at_sink(state, along, h, 8.0, 1)
+    assert steady.status.startswith('final line, crab'), steady.status
+    assert abs(gust.command.heading_demand_rad - steady.command.heading_demand_rad) \
+        < math.radians(1.0)
 
 
 def test_at_the_corridor_edge_it_reverses():
