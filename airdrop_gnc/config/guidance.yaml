@@ -36,6 +36,7 @@ guidance:
       final_leg_min_fraction: 0.25
       final_leg_max_factor: 3.0
       entry_clearance_turn_radii: 1.0
+      wind_id_turn: true
       homing_capture_turn_radii: 1.0
       brake_sym_max: 0.5
       final_brake_sym_nominal: 0.2
@@ -52,6 +53,8 @@ guidance:
       s_turn_min_distance_turn_radii: 2.0
       s_turn_room_turn_radii: 2.0
       terminal_pattern: true
+      pattern_upwind_pass: true
+      pattern_homing_need: true
       pattern_sink_margin: 0.0
       final_crab: true
       crab_min_gust_sigma_mps: 0.7
