@@ -522,7 +522,7 @@ def _enter_final_line(state: GuidanceState, ctx: _Ctx, approach, length_m: float
 def _homing(state: GuidanceState, ctx: _Ctx):
     p = ctx.params
     state, approach, h_need, radius = _plan_needed(state, ctx)
-    if p.terminal_pattern and p.pattern_homing_need:
+    if p.terminal_pattern and p.pattern_homing_need and _gusty(state, p):
         h_need = _racetrack_entry_need_m(state, ctx)
         state = replace(state, height_needed_m=h_need, height_excess_m=ctx.height_m - h_need)
     if ctx.height_m <= h_need:
@@ -814,7 +814,8 @@ def _racetrack(state: GuidanceState, ctx: _Ctx):
     on_leg = pt.on_leg(approach, p, side, ctx.pos_ne_m, ctx.heading_rad)
     if (p.pattern_upwind_pass and _gusty(state, p) and not on_leg
             and approach.along_to_flare_m(ctx.pos_ne_m) > 0.0
-            and abs(pl.wrap_pi(ctx.heading_rad - approach.heading_rad)) <= UPWIND_PASS_HEADING_RAD):
+            and abs(pl.wrap_pi(ctx.heading_rad - approach.heading_rad))
+            <= UPWIND_PASS_HEADING_RAD):
         # the target is ahead: turning back to the downwind leg would carry the vehicle
         # away from it first (and the turn final from there would plan a 360)
         state = replace(state, pattern_pass=True, final_turn_sign=0, status=ctx.status(

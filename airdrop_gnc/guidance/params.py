@@ -127,13 +127,14 @@ class GuidanceParams:
                    'its end need; too high over the target, the racetrack goes round '
                    'again')
     pattern_upwind_pass: bool = _f(
-        False, doc='racetrack, in gusty air: off the downwind leg, downwind of the flare point and '
-                   'heading up the final line (a racetrack turned with the wind, a release '
-                   'downwind), fly the pass over the target instead of turning back '
-                   'downwind to the leg')
+        False, doc='racetrack, in gusty air: off the downwind leg, downwind of the flare '
+                   'point and heading up the final line (a racetrack turned with the wind, '
+                   'a release downwind), fly the pass over the target instead of turning '
+                   'back downwind to the leg')
     pattern_homing_need: bool = _f(
-        False, doc='racetrack: homing leaves for the final approach below the height the '
-                   'way to the racetrack entry and the shortest turn final from it need, '
+        False, doc='racetrack, in gusty air: homing leaves for the final approach below '
+                   'the height the way to the racetrack entry and the shortest turn final '
+                   'from it need, '
                    'not below the loiter approach\'s (a Dubins path to an entry the '
                    'widened loiter circle pushes out, far more in a strong wind)')
     pattern_sink_margin: float = _f(

@@ -57,13 +57,12 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         # in gusty air the final line is flown on a law re-solved every step on a fast
         # wind (gpdas turbulent seeds 0-19: median miss 109 m instead of 206 m)
         final_crab=True,
-        # homing leaves for the final approach on the racetrack's need, not the loiter
-        # approach's (which a strong wind inflates)
-        pattern_homing_need=True,
-        # in gusty air: turn for the wind estimate before the racetrack is planned (in
-        # still air a 7 m/s wind carried it hundreds of metres off), and heading up the
-        # final line downwind of the target, pass over it rather than turn away from it
-        wind_id_turn=True, pattern_upwind_pass=True)
+        # in gusty air: homing leaves for the final approach on the racetrack's need, not
+        # the loiter approach's (which a strong wind inflates); it turns for the wind
+        # estimate before the racetrack is planned (planned in still air, a 7 m/s wind
+        # carried it hundreds of metres off); heading up the final line downwind of the
+        # target, it passes over it rather than turn away from it
+        pattern_homing_need=True, wind_id_turn=True, pattern_upwind_pass=True)
     turn = TurnControllerParams(turn_rate_per_delta_a_radps=vehicle.turn_rate_per_delta_a_radps,
                                 yaw_time_constant_s=vehicle.turn_time_constant_s,
                                 delta_a_max=DELTA_A_MAX, turn_rate_limit_radps=turn_limit)

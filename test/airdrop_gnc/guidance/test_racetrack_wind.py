@@ -105,17 +105,18 @@ def test_without_the_height_to_spare_there_is_no_turn():
 
 # --- the height homing counts on -------------------------------------------------------------
 
-def _homing_step(params, pos_ne, height, wind_ne=(0.0, 9.0)):
+def _homing_step(params, pos_ne, height, wind_ne=(0.0, 9.0), sink_var=1.4 ** 2):
     nav = kp._nav(0.0, [pos_ne[0], pos_ne[1], -height, 0.5 * math.pi, 0.0, 0.0],
                   [15.7 + wind_ne[0], wind_ne[1], 3.74])
     wind = WindEstimate(t_s=0.0, wind_ned_mps=np.array([wind_ne[0], wind_ne[1], 0.0]),
                         airspeed_mps=15.7, covariance=np.eye(3) * 0.1, converged=True)
-    state = dataclasses.replace(guidance_init(MISSION, params, 0.0), started=True)
+    state = dataclasses.replace(guidance_init(MISSION, params, 0.0), started=True,
+                                sink_var_m2ps2=sink_var)
     return guidance_step(state, nav, wind, MISSION, params, 0.0)
 
 
 def test_with_pattern_homing_need_homing_counts_on_the_racetracks_need():
-    """9 m/s wind, 700 m upwind (west) of the target at 550 m: the loiter's nominal
+    """In gusty air, 9 m/s wind, 700 m upwind (west) of the target at 550 m: the loiter's nominal
     approach (a Dubins path to an entry the widened loiter circle pushes out, then its
     final leg into 9 m/s) needs more than the 550 m, so the loiter would leave homing
     for the final approach at once; the racetrack's entry and its shortest turn final
@@ -131,6 +132,9 @@ def test_with_pattern_homing_need_homing_counts_on_the_racetracks_need():
     assert 0.0 < s_track.height_needed_m < h
     off = dataclasses.replace(params, pattern_homing_need=False)
     assert [c.phase for c in _homing_step(off, pos, h)[2]][-1] == 'final_approach'
+    # in smooth air the option leaves homing as it was
+    assert [c.phase for c in _homing_step(params, pos, h, sink_var=0.1 ** 2)[2]][-1] \
+        == 'final_approach'
 
 
 # --- pattern_upwind_pass -------------------------------------------------------------------
