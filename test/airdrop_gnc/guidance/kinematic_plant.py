@@ -60,6 +60,22 @@ def guidance_params_for(plant: Canopy3Dof, **overrides) -> GuidanceParams:
     return GuidanceParams(**kw)
 
 
+def vertical_gust(seed: int, sigma_mps: float = 1.5, tau_s: float = 20.0,
+                  dt_s: float = 0.05, t_max_s: float = 2000.0):
+    """A seeded first-order Gauss-Markov vertical gust for ``fly(gust_down=...)`` [m/s,
+    + down]: by default sigma 1.5 m/s and 20 s correlation, what the 9-DoF drops
+    measure in moderate turbulence."""
+    rng = np.random.default_rng(seed)
+    n = int(t_max_s / dt_s)
+    a = math.exp(-dt_s / tau_s)
+    w = np.empty(n)
+    w[0] = sigma_mps * rng.standard_normal()
+    noise = sigma_mps * math.sqrt(1.0 - a * a) * rng.standard_normal(n)
+    for i in range(1, n):
+        w[i] = a * w[i - 1] + noise[i]
+    return lambda t: float(w[min(int(t / dt_s), n - 1)])
+
+
 def steady_wind(wind_ne_mps):
     wn, we = wind_ne_mps
     return lambda height_m: (wn, we)

@@ -299,23 +299,6 @@ def load(name):
 
 kp = load('kinematic_plant')
 
-GUST_DT_S = 0.05
-
-
-def vertical_gust(seed: int, sigma_mps: float = 1.5, tau_s: float = 20.0, t_max_s=2000.0):
-    """A seeded first-order Gauss-Markov vertical gust [m/s, + down]: sigma 1.5 m/s and
-    20 s correlation, the sigma the 9-DoF drops measure in moderate turbulence."""
-    rng = np.random.default_rng(seed)
-    n = int(t_max_s / GUST_DT_S)
-    a = math.exp(-GUST_DT_S / tau_s)
-    w = np.empty(n)
-    w[0] = sigma_mps * rng.standard_normal()
-    noise = sigma_mps * math.sqrt(1.0 - a * a) * rng.standard_normal(n)
-    for i in range(1, n):
-        w[i] = a * w[i - 1] + noise[i]
-    return lambda t: float(w[min(int(t / GUST_DT_S), n - 1)])
-
-
 KP_MISSION = Mission(loiter_radius_m=220.0, final_approach_length_m=340.0, flare_height_m=7.5)
 
 
@@ -332,7 +315,7 @@ def _gusty_flight(crab: bool, seed):
     """1200 m south of the target at 1200 m, heading east; 7 m/s wind toward the east."""
     return kp.fly(kp.GPDAS, _drop_params(crab), KP_MISSION, (-1200.0, 0.0), 1200.0,
                   math.pi / 2, kp.steady_wind((0.0, 7.0)),
-                  gust_down=None if seed is None else vertical_gust(seed))
+                  gust_down=None if seed is None else kp.vertical_gust(seed))
 
 
 @pytest.fixture(scope='module')

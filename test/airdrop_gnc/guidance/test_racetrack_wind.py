@@ -34,26 +34,11 @@ def drop_params(**kw):
                                   commit_final_turn=True, **kw)
 
 
-def vertical_gust(seed: int, sigma_mps: float = 1.5, tau_s: float = 20.0, dt_s: float = 0.05,
-                  t_max_s: float = 2000.0):
-    """A seeded first-order Gauss-Markov vertical gust [m/s, + down]: what the 9-DoF drops
-    measure in moderate turbulence."""
-    rng = np.random.default_rng(seed)
-    n = int(t_max_s / dt_s)
-    a = math.exp(-dt_s / tau_s)
-    w = np.empty(n)
-    w[0] = sigma_mps * rng.standard_normal()
-    noise = sigma_mps * math.sqrt(1.0 - a * a) * rng.standard_normal(n)
-    for i in range(1, n):
-        w[i] = a * w[i - 1] + noise[i]
-    return lambda t: float(w[min(int(t / dt_s), n - 1)])
-
-
 def fly(params, converged_after_s, gusty=True, height=1200.0):
     """1200 m south of the target, heading east (downwind), in vertical gusts or not."""
     return kp.fly(kp.GPDAS, params, MISSION, (-1200.0, 0.0), height, 0.5 * math.pi,
                   kp.steady_wind(WIND_NE), wind_converged_after_s=converged_after_s,
-                  gust_down=vertical_gust(3) if gusty else None)
+                  gust_down=kp.vertical_gust(3) if gusty else None)
 
 
 def turning_steps(flight):
