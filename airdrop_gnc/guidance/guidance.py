@@ -165,10 +165,10 @@ class GuidanceState:
                                                  # [m^2/s^2] (the gust level)
     crab_wind_ne_mps: tuple[float, float] | None = None   # final_crab: fast wind [m/s]
     crab_sink_mps: float | None = None           # final_crab: fast sink rate [m/s]
+    crab_wind_t_s: float | None = None
     wind_id: bool | None = None                  # wind_id_turn: flying it (None: undecided)
     wind_id_turned_rad: float = 0.0              # heading turned so far
     wind_id_last_heading_rad: float | None = None
-    crab_wind_t_s: float | None = None
     status: str = 'ok'
 
 
@@ -598,8 +598,8 @@ def _wind_id_due(state: GuidanceState, ctx: _Ctx, h_need: float):
             return replace(state, wind_id=False), False
         if not _gusty(state, p):
             return state, False             # undecided: smooth air so far
-        spare = ctx.height_m - h_need - p.sink_rate_mps * WIND_ID_MAX_RAD / p.plan_turn_rate_radps
-        state = replace(state, wind_id=spare >= 0.0)
+        t_turn = WIND_ID_MAX_RAD / p.plan_turn_rate_radps
+        state = replace(state, wind_id=ctx.height_m - h_need >= p.sink_rate_mps * t_turn)
     due = (state.wind_id and state.last_wind_ne_mps is None
            and state.wind_id_turned_rad < WIND_ID_MAX_RAD)
     if state.wind_id and not due:
