@@ -62,6 +62,10 @@ guidance:
       gust_sigma_time_s: 60.0
       crab_wind_time_s: 5.0
       crab_half_width_turn_radii: 0.5
+      crab_width_time_fraction: 0.1
+      crab_max_half_width_turn_radii: 2.0
+      crab_reserve_sigmas: 0.5
+      crab_reserve_time_s: 20.0
       crab_straight_s: 20.0
       wind_mean_time_s: 30.0
       pattern_leg_max_factor: 1.5

@@ -1318,6 +1318,19 @@ def _crab_glide_min(p: GuidanceParams, approach: pl.Approach, along_m: float,
                        CRAB_PLAN_ANGLE_FRACTION * p.s_turn_max_angle_rad, half_width, w_along)
 
 
+def _crab_reserve_m(state: GuidanceState, p: GuidanceParams, t_go_s: float) -> float:
+    """Height [m] the crab keeps in hand above the start of the last stretch:
+    ``crab_reserve_sigmas`` of what vertical gusts of the measured sigma, correlated
+    over ``crab_reserve_time_s``, take in the time left before it (a random walk:
+    sigma sqrt(2 tau t)).  Short is not made up, high the crab still burns; nothing
+    is kept by the time the stretch begins."""
+    if p.crab_reserve_sigmas <= 0.0 or state.sink_var_m2ps2 is None:
+        return 0.0
+    t = max(0.0, t_go_s - p.crab_straight_s)
+    return (p.crab_reserve_sigmas * math.sqrt(state.sink_var_m2ps2)
+            * math.sqrt(2.0 * p.crab_reserve_time_s * t))
+
+
 def _gusty(state: GuidanceState, p: GuidanceParams) -> bool:
     """Is the measured sigma of the vertical speed at least ``crab_min_gust_sigma_mps``?"""
     return (state.sink_var_m2ps2 is not None
@@ -1355,7 +1368,7 @@ def _crab(state: GuidanceState, ctx: _Ctx, line_heading: float, along: float, cr
     b_nom = p.final_brake_sym_nominal
     d_straight = (pl.ground_speed_along(p.airspeed_at(b_nom), wind, line_heading)
                   * p.crab_straight_s)
-    h_straight = sink_now * p.crab_straight_s
+    h_straight = sink_now * p.crab_straight_s + _crab_reserve_m(state, p, t_go)
     if h_avail > h_straight:
         required_crab = (along - d_straight) / (h_avail - h_straight)
     else:
@@ -1366,6 +1379,14 @@ def _crab(state: GuidanceState, ctx: _Ctx, line_heading: float, along: float, cr
         half_width = max(min(p.crab_half_width_turn_radii * r,
                              CRAB_CORRIDOR_SLOPE * max(along, d_straight)),
                          CRAB_MIN_HALF_WIDTH_M)
+        if (p.crab_width_time_fraction > 0.0
+                and _crab_glide(p, b, angle_max, half_width, w_along) > required):
+            # too high even at the widest offset, with time to spare: wider, so fewer
+            # reversals (each gains upwind)
+            half_width = max(half_width, min(
+                p.crab_max_half_width_turn_radii * r,
+                p.crab_width_time_fraction * p.airspeed_at(b)
+                * max(0.0, t_go - p.crab_straight_s)))
         lo, hi = 0.0, angle_max
         if _crab_glide(p, b, hi, half_width, w_along) >= required:
             lo = hi

@@ -164,6 +164,20 @@ class GuidanceParams:
     crab_half_width_turn_radii: float = _f(
         0.5, gt=0.0, doc='final_crab: the crab reverses at this cross-track offset (and '
                          'within 0.3 x the distance to the flare point)')
+    crab_width_time_fraction: float = _f(
+        0.0, ge=0.0, le=1.0, doc='final_crab: the corridor widens (up to '
+                                 'crab_max_half_width_turn_radii) to this fraction of the '
+                                 'air path left before the last crab_straight_s (0: off)')
+    crab_max_half_width_turn_radii: float = _f(
+        2.0, gt=0.0, doc='final_crab: the widest corridor crab_width_time_fraction opens')
+    crab_reserve_sigmas: float = _f(
+        0.0, ge=0.0, le=5.0, doc='final_crab: it aims this many gust sigmas of height '
+                                 '(a random walk over the time left, correlated over '
+                                 'crab_reserve_time_s) above the start of the last '
+                                 'crab_straight_s: kept against a downdraft (0: none)')
+    crab_reserve_time_s: float = _f(
+        20.0, gt=0.0, doc='final_crab: correlation time [s] of the vertical gusts that '
+                          'reserve is sized for')
     crab_straight_s: float = _f(
         20.0, ge=0.0, doc='final_crab: the last seconds of the descent [s] are flown on the '
                           'line (the angle is limited to what the planned turn rate can '

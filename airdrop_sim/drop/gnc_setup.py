@@ -62,7 +62,12 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         # estimate before the racetrack is planned (planned in still air, a 7 m/s wind
         # carried it hundreds of metres off); heading up the final line downwind of the
         # target, it passes over it rather than turn away from it
-        pattern_homing_need=True, wind_id_turn=True, pattern_upwind_pass=True)
+        pattern_homing_need=True, wind_id_turn=True, pattern_upwind_pass=True,
+        # the crab, too high even at its widest offset with time to spare, widens its
+        # corridor (fewer reversals, each of which gains upwind), and it keeps half a
+        # gust sigma's random walk of height in hand (gpdas turbulent seeds 0-39:
+        # median miss 92 m instead of 106 m)
+        crab_width_time_fraction=0.1, crab_reserve_sigmas=0.5)
     turn = TurnControllerParams(turn_rate_per_delta_a_radps=vehicle.turn_rate_per_delta_a_radps,
                                 yaw_time_constant_s=vehicle.turn_time_constant_s,
                                 delta_a_max=DELTA_A_MAX, turn_rate_limit_radps=turn_limit)

@@ -232,6 +232,87 @@ def test_at_the_corridor_edge_it_reverses():
     assert state.s_turn_sign == 1 and cmd.heading_demand_rad > 0.0
 
 
+WIDE = dataclasses.replace(PARAMS, crab_width_time_fraction=0.1)
+
+
+def _reversal_cross_m(half_width_m, angle_rad):
+    """Cross-track [m] at which the crab reverses in a corridor of ``half_width_m``."""
+    return max(half_width_m - R_M * (1.0 - math.cos(angle_rad)), 0.5 * half_width_m)
+
+
+def test_too_high_for_the_widest_offset_the_corridor_widens_with_the_time_left():
+    """100 m out at 500 m (the stretch's start lies behind, into 7 m/s): the widest
+    offset in the usual corridor (here 0.3 x the last stretch's length) still gains on
+    it.  With crab_width_time_fraction 0.1 the leg goes on past the usual reversal to a
+    tenth of the air path left before the last stretch; that corridor glides flatter."""
+    along, h = 100.0, 500.0
+    d_straight, h_straight = straight_stretch()
+    hw = max(min(PARAMS.crab_half_width_turn_radii * R_M, 0.3 * max(along, d_straight)), 10.0)
+    b = pl.s_turn_brake(PARAMS, -7.0)
+    t_go = (h - MISSION.flare_height_m) / PARAMS.sink_at(0.0)
+    wide_hw = min(WIDE.crab_max_half_width_turn_radii * R_M,
+                  0.1 * PARAMS.airspeed_at(b) * (t_go - PARAMS.crab_straight_s))
+    angle = PARAMS.s_turn_max_angle_rad
+    required = (along - d_straight) / (h - MISSION.flare_height_m - h_straight)
+    assert gd._crab_glide(PARAMS, b, angle, hw, -7.0) > required
+    assert gd._crab_glide(PARAMS, b, angle, wide_hw, -7.0) < gd._crab_glide(
+        PARAMS, b, angle, hw, -7.0)
+    at_usual, at_wide = _reversal_cross_m(hw, angle), _reversal_cross_m(wide_hw, angle)
+    assert at_wide > at_usual + 20.0
+    kw = dict(psi=1.2, cross_m=0.5 * (at_usual + at_wide))
+    usual, _, _ = step(on_line_state(s_turn_sign=1), along, h, **kw)
+    widened, cmd, _ = step(on_line_state(WIDE, s_turn_sign=1), along, h, params=WIDE, **kw)
+    assert usual.s_turn_sign == -1
+    assert widened.s_turn_sign == 1 and cmd.heading_demand_rad > 0.0
+    assert widened.status.startswith('final line, crab'), widened.status
+    # the offset solved in the wider corridor glides as needed
+    offset = cmd.heading_demand_rad - pl.heading_for_course(0.0, PARAMS.airspeed_at(b),
+                                                            HEADWIND_NE)
+    assert gd._crab_glide(PARAMS, b, offset, wide_hw, -7.0) == pytest.approx(required, abs=5e-3)
+    edge, _, _ = step(on_line_state(WIDE, s_turn_sign=1), along, h, params=WIDE, psi=1.2,
+                      cross_m=at_wide + 1.0)
+    assert edge.s_turn_sign == -1
+
+
+def test_where_the_usual_corridor_can_burn_it_the_corridor_stays():
+    along = 800.0
+    hw = PARAMS.crab_half_width_turn_radii * R_M
+    state, _, _ = step(on_line_state(WIDE, s_turn_sign=1), along, height_for_glide(along, 1.0),
+                       psi=0.6, cross_m=hw, params=WIDE)
+    assert state.s_turn_sign == -1
+
+
+RESERVE = dataclasses.replace(PARAMS, crab_reserve_sigmas=1.0)
+
+
+def test_the_reserve_is_a_random_walk_of_the_gusts_over_the_time_left():
+    state = on_line_state(RESERVE)
+    t = 100.0 + RESERVE.crab_straight_s
+    assert gd._crab_reserve_m(state, RESERVE, t) == pytest.approx(
+        1.4 * math.sqrt(2.0 * RESERVE.crab_reserve_time_s * 100.0))
+    assert gd._crab_reserve_m(state, RESERVE, RESERVE.crab_straight_s - 5.0) == 0.0
+    assert gd._crab_reserve_m(on_line_state(), PARAMS, t) == 0.0
+
+
+def test_with_a_reserve_the_crab_aims_higher_and_burns_less():
+    """800 m out at a glide of 1.0 needed: aiming above the stretch's start by the
+    reserve, the glide needed is flatter to burn: the offset is smaller."""
+    along, h = 800.0, height_for_glide(800.0, 1.0)
+    plain, c_plain, _ = step(on_line_state(), along, h)
+    kept, c_kept, _ = step(on_line_state(RESERVE), along, h, params=RESERVE)
+    assert plain.status.startswith('final line, crab') and kept.status.startswith(
+        'final line, crab'), (plain.status, kept.status)
+    assert 0.0 < c_kept.heading_demand_rad < c_plain.heading_demand_rad - 0.05
+    # just steeper than the brake can glide the crab burns a little; keeping the
+    # reserve it does not
+    steepest = pl.final_glide_brake(1.0, 0.0, HEADWIND_NE, PARAMS)[1]
+    d_straight, h_straight = straight_stretch()
+    h = MISSION.flare_height_m + h_straight + (along - d_straight) / (0.95 * steepest)
+    assert step(on_line_state(), along, h)[0].status.startswith('final line, crab')
+    low, _, _ = step(on_line_state(RESERVE), along, h, params=RESERVE)
+    assert low.status.startswith('final line, glide'), low.status
+
+
 def test_the_fast_wind_follows_the_ground_velocity_not_the_lagging_estimate():
     """The filter says 7 m/s, the vehicle flies in 3 m/s (at the airspeed of the brake it
     was commanded): after five time constants the crab solves with 3 m/s (within 1 % of
@@ -253,7 +334,10 @@ def test_the_fast_wind_follows_the_ground_velocity_not_the_lagging_estimate():
 def test_crab_parameters_are_validated():
     for name, bad in [('crab_min_gust_sigma_mps', -0.1), ('crab_wind_time_s', 0.0),
                       ('crab_half_width_turn_radii', 0.0), ('crab_straight_s', -1.0),
-                      ('gust_sigma_time_s', 0.0)]:
+                      ('gust_sigma_time_s', 0.0), ('crab_width_time_fraction', -0.1),
+                      ('crab_width_time_fraction', 1.5),
+                      ('crab_max_half_width_turn_radii', 0.0),
+                      ('crab_reserve_sigmas', -1.0), ('crab_reserve_time_s', 0.0)]:
         with pytest.raises(ParameterError, match=name):
             validate(dataclasses.replace(PARAMS, **{name: bad}))
 

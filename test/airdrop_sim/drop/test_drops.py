@@ -137,16 +137,17 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
 
 
 @pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not yet accurate: with the '
-                   'graph\'s transport delays and the defaults (racetrack, final-line crab, '
-                   'wind-finding turn and upwind pass in gusty air) seeds 0-19 missed 49, '
-                   '104, 326, 12, 20, 49, 108, 35, 45, 81, 49, 131, 75, 397, 299, 372, 295, '
-                   '80, 168, 206 m (median 92 m, p95 373 m; without the gusty-air homing '
-                   'rules: median 109 m, p95 608 m; racetrack with the planned S-turns: '
-                   'median 206 m; loiter and Dubins intercept: 278 m).  The final starts '
-                   '500-1000 m out at 600-800 m and lasts 130-280 s: vertical gusts of sigma '
-                   '1.5 m/s correlated over tens of seconds and horizontal ones of 2 m/s '
-                   'move its range by hundreds of metres either way (seed 15: 9 m/s of '
-                   'headwind and a 2 m/s downdraft for a minute)')
+                   'graph\'s transport delays and the defaults (racetrack, final-line crab '
+                   'with its widening corridor and height reserve, wind-finding turn and '
+                   'upwind pass in gusty air) seeds 0-19 missed 69, 106, 88, 29, 30, 20, 64, '
+                   '34, 65, 64, 66, 126, 61, 66, 225, 372, 295, 45, 168, 175 m (median 66 m, '
+                   'p95 298 m; seeds 0-39 median 92 m; without the corridor and reserve: '
+                   'median 92 m, p95 373 m; racetrack with the planned S-turns: median '
+                   '206 m; loiter and Dubins intercept: 278 m).  The final starts 500-1000 m '
+                   'out at 600-800 m and lasts 130-280 s: vertical gusts of sigma 1.5 m/s '
+                   'correlated over tens of seconds and horizontal ones of 2 m/s move its '
+                   'range by hundreds of metres either way (seed 15: 9 m/s of headwind and a '
+                   '2 m/s downdraft for a minute)')
 @pytest.mark.slow
 def test_turbulent_batch_median_within_25_m():
     drops = fly_seeds(load_params('gpdas'), load_scenario('turbulent'), range(20))
