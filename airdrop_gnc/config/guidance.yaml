@@ -57,6 +57,8 @@ guidance:
       pattern_homing_need: true
       pattern_sink_margin: 0.0
       final_crab: true
+      crab_when_close: false
+      crab_calm_straight_s: 20.6
       crab_min_gust_sigma_mps: 0.7
       crab_gust_margin_sigmas: 0.5
       gust_sigma_time_s: 60.0

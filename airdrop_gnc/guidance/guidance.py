@@ -166,6 +166,7 @@ class GuidanceState:
     crab_wind_ne_mps: tuple[float, float] | None = None   # final_crab: fast wind [m/s]
     crab_sink_mps: float | None = None           # final_crab: fast sink rate [m/s]
     crab_wind_t_s: float | None = None
+    close_crab: bool = False                     # crab_when_close: crabbing to the end
     wind_id: bool | None = None                  # wind_id_turn: flying it (None: undecided)
     wind_id_turned_rad: float = 0.0              # heading turned so far
     wind_id_last_heading_rad: float | None = None
@@ -253,6 +254,7 @@ def _wind_mean(state: GuidanceState, params: GuidanceParams, wind_ne, t_s: float
 
 def _enter(state: GuidanceState, phase: str, t_s: float, reason: str):
     state = replace(state, phase=phase, t_phase_start_s=t_s, first_turn_sign=0, s_turn_sign=0,
+                    close_crab=False,
                     final_turn_sign=0, weave_sign=0, weave_return=False,
                     brake_trim=0.0,
                     loop_left_rad=None, loop_last_heading_rad=None, below_need_since_s=None,
@@ -1171,6 +1173,18 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
     if p.final_crab and _gusty(state, p):
         state, turn, brake, psi_d, status = _crab(state, ctx, line_heading, along, cross,
                                                   h_avail, required, brake)
+        return _final_line_out(state, ctx, line_heading, along, turn, brake, psi_d, status)
+    close = along <= (p.s_turn_min_distance_turn_radii + p.s_turn_room_turn_radii) * r
+    if (p.final_crab and p.crab_when_close and close and required > 0.0
+            and math.hypot(*ctx.wind_ne_mps) <= p.calm_wind_mps
+            and (state.close_crab or (state.s_turn_sign == 0
+                                      and glide_max > p.s_turn_trigger_ratio * required))):
+        # calm, too high and too close for S-turns: the crab to the end, its last
+        # stretch only what lines the vehicle up (no wind to land into)
+        calm_ctx = replace(ctx, params=replace(p, crab_straight_s=p.crab_calm_straight_s))
+        state, turn, brake, psi_d, status = _crab(replace(state, close_crab=True), calm_ctx,
+                                                  line_heading, along, cross, h_avail,
+                                                  required, brake)
         return _final_line_out(state, ctx, line_heading, along, turn, brake, psi_d, status)
     if not p.terminal_pattern and required > 0.0 and along > p.loop_min_distance_turn_radii * r and \
             _loop_better(p, required, along, h_avail, w_along, glide_0=pl.ground_speed_along(

@@ -147,6 +147,14 @@ class GuidanceParams:
                    'whose mean glide along it (reversals included) is the glide to the '
                    'start of the last crab_straight_s, re-solved every step on a fast '
                    'wind, instead of S-turns planned to a cut-off distance')
+    crab_when_close: bool = _f(
+        False, doc='final_crab, in calm air (wind below calm_wind_mps), smooth or gusty: on '
+                   'the final line too high for the brake and too close for S-turns '
+                   '(s_turn_min_distance + s_turn_room), crab to the end, the last '
+                   'crab_calm_straight_s on the line')
+    crab_calm_straight_s: float = _f(
+        20.0, ge=0.0, doc='crab_when_close: its last stretch [s] on the line (no wind to '
+                          'land into: what lines the vehicle up)')
     crab_min_gust_sigma_mps: float = _f(
         0.7, ge=0.0, doc='final_crab: flown while the measured sigma of the vertical speed '
                          'about the adapted sink rate is at least this [m/s] (smooth air: '

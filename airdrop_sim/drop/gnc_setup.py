@@ -67,7 +67,14 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         # corridor (fewer reversals, each of which gains upwind), and it keeps half a
         # gust sigma's random walk of height in hand (gpdas turbulent seeds 0-39:
         # median miss 92 m instead of 106 m)
-        crab_width_time_fraction=0.1, crab_reserve_sigmas=0.5)
+        crab_width_time_fraction=0.1, crab_reserve_sigmas=0.5,
+        # a small canopy (S-turns end four radii, under 400 m, out) in calm air: too high
+        # there, the crab to the end, its last stretch what the largest offset takes to
+        # turn back (snowflake calm seeds 0-7: median 7 m instead of 20 m; on gpdas,
+        # whose S-turns end 900 m out, it made them worse: 18 m worst instead of 11 m)
+        crab_when_close=radius < 100.0)
+    guidance = dataclasses.replace(guidance, crab_calm_straight_s=round(
+        guidance.s_turn_max_angle_rad / guidance.plan_turn_rate_radps, 1))
     turn = TurnControllerParams(turn_rate_per_delta_a_radps=vehicle.turn_rate_per_delta_a_radps,
                                 yaw_time_constant_s=vehicle.turn_time_constant_s,
                                 delta_a_max=DELTA_A_MAX, turn_rate_limit_radps=turn_limit)

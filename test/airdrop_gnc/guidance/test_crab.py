@@ -428,3 +428,46 @@ def test_closed_loop_in_smooth_air_the_crab_stays_off():
     crab = _gusty_flight(True, None)
     assert crab.touchdown_ne_m == pytest.approx(base.touchdown_ne_m, abs=1e-3)
     assert not any('crab' in s for s in crab.statuses)
+
+
+# --- crab_when_close: calm air, too high and too close for S-turns ---------------------------
+
+CALM_NE = (0.0, 0.0)
+CLOSE = dataclasses.replace(PARAMS, crab_when_close=True, crab_calm_straight_s=6.0)
+
+
+def _step_calm(params, along_m, height_m, wind_ne=CALM_NE, state=None):
+    t = 0.0
+    state = state or on_line_state(params, sink_var_m2ps2=SMOOTH_VAR)
+    nav_now = nav(t, flare_point_north_m() - along_m, 0.0, height_m, 0.0, wind_ne=wind_ne)
+    return guidance_step(state, nav_now, wind_estimate(t, wind_ne), MISSION, params, t)
+
+
+def test_calm_too_high_and_too_close_for_s_turns_it_crabs_to_the_end():
+    """In smooth, calm air 150 m out (inside the one turn radius where S-turns may not
+    start) at a glide of 1.5 needed, the brakes-off glide 4.2: with the option the crab
+    flies, its last stretch crab_calm_straight_s; without it the brake alone (long);
+    in 5 m/s of wind the brake alone too (the last 20 s line up into the wind)."""
+    along = 150.0
+    assert along <= (PARAMS.s_turn_min_distance_turn_radii + PARAMS.s_turn_room_turn_radii) * R_M
+    h = height_for_glide(along, 1.5)
+    state, cmd, _ = _step_calm(CLOSE, along, h)
+    assert state.close_crab and state.status.startswith('final line, crab'), state.status
+    assert abs(cmd.heading_demand_rad) > 0.3
+    off, _, _ = _step_calm(PARAMS, along, h)
+    assert not off.close_crab and off.status.startswith('final line, glide'), off.status
+    windy, _, _ = _step_calm(CLOSE, along, h, wind_ne=(-5.0, 0.0))
+    assert not windy.close_crab and 'crab' not in windy.status, windy.status
+
+
+def test_the_calm_crab_times_its_last_stretch_on_crab_calm_straight_s():
+    """12 s of descent left: with a 6 s last stretch the crab still flies an offset (what
+    the planned rate turns back in the 6 s between), with the gusty default of 20 s it
+    would not."""
+    h = MISSION.flare_height_m + 12.0 * PARAMS.sink_at(0.0)
+    state, cmd, _ = _step_calm(CLOSE, 40.0, h)
+    assert state.status.startswith('final line, crab'), state.status
+    assert 0.0 < abs(cmd.heading_demand_rad) <= 0.5 * PARAMS.plan_turn_rate_radps * 6.0 + 1e-6
+    twenty = dataclasses.replace(CLOSE, crab_calm_straight_s=20.0)
+    state, _, _ = _step_calm(twenty, 40.0, h)
+    assert 'crab' not in state.status.split(',')[1], state.status
