@@ -32,7 +32,7 @@ def drop(preset, scenario, seed=0):
 
 
 # Seed 0 with the defaults (energy management on the racetrack) lands gpdas calm 3.8 m,
-# gpdas steady_wind 3.2 m, snowflake calm 2.9 m (14.8 m before its calm-air crab),
+# gpdas steady_wind 3.2 m, snowflake calm 2.1 m (14.8 m before its calm-air crab),
 # snowflake steady_wind 7.7 m; seeds 0-7 are in the README's accuracy table.
 @pytest.mark.parametrize('preset, scenario', [
     ('gpdas', 'calm'), ('gpdas', 'steady_wind'), ('snowflake', 'calm'),
