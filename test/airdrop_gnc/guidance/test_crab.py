@@ -337,7 +337,8 @@ def test_crab_parameters_are_validated():
                       ('gust_sigma_time_s', 0.0), ('crab_width_time_fraction', -0.1),
                       ('crab_width_time_fraction', 1.5),
                       ('crab_max_half_width_turn_radii', 0.0),
-                      ('crab_reserve_sigmas', -1.0), ('crab_reserve_time_s', 0.0)]:
+                      ('crab_reserve_sigmas', -1.0), ('crab_reserve_time_s', 0.0),
+                      ('crab_calm_straight_s', -1.0)]:
         with pytest.raises(ParameterError, match=name):
             validate(dataclasses.replace(PARAMS, **{name: bad}))
 
