@@ -1382,9 +1382,10 @@ def _crab(state: GuidanceState, ctx: _Ctx, line_heading: float, along: float, cr
     b_nom = p.final_brake_sym_nominal
     d_straight = (pl.ground_speed_along(p.airspeed_at(b_nom), wind, line_heading)
                   * p.crab_straight_s)
-    h_straight = sink_now * p.crab_straight_s + _crab_reserve_m(state, p, t_go)
-    if h_avail > h_straight:
-        required_crab = (along - d_straight) / (h_avail - h_straight)
+    h_straight = sink_now * p.crab_straight_s
+    h_kept = h_straight + _crab_reserve_m(state, p, t_go)   # the stretch and the reserve
+    if h_avail > h_kept:
+        required_crab = (along - d_straight) / (h_avail - h_kept)
     else:
         required_crab = float('inf')
     if required_crab < glide_steep and angle_max > 0.0:
