@@ -89,6 +89,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from airdrop_gnc.guidance import drift_down as dd
 from airdrop_gnc.guidance import pattern as pt
 from airdrop_gnc.guidance import planner as pl
 from airdrop_gnc.guidance.command import GuidanceCommand, PhaseChange
@@ -167,6 +168,9 @@ class GuidanceState:
     crab_sink_mps: float | None = None           # final_crab: fast sink rate [m/s]
     crab_wind_t_s: float | None = None
     close_crab: bool = False                     # crab_when_close: crabbing to the end
+    drift_down: bool = False                     # drift-down approach engaged (latched)
+    drift_side: int = 0                          # its spiral side (0: not chosen yet)
+    drift_sink_mps: float | None = None          # its slow mean sink rate [m/s]
     wind_id: bool | None = None                  # wind_id_turn: flying it (None: undecided)
     wind_id_turned_rad: float = 0.0              # heading turned so far
     wind_id_last_heading_rad: float | None = None
@@ -347,7 +351,8 @@ def guidance_step(state: GuidanceState, nav: NavEstimate | None, wind: WindEstim
         state = replace(state, mission=mission)
         if moved and state.phase in AIRBORNE:
             state = replace(state, approach_heading_rad=None, final_line_heading_rad=None,
-                            final_length_m=None, pattern_side=0, pattern_heading_rad=None)
+                            final_length_m=None, pattern_side=0, pattern_heading_rad=None,
+                            drift_down=False, drift_side=0, drift_sink_mps=None)
             state, ch = _enter(state, 'homing', t_s,
                                f'new mission: target ({mission.target_ne_m[0]:.0f}, '
                                f'{mission.target_ne_m[1]:.0f}) m')
@@ -368,9 +373,19 @@ def guidance_step(state: GuidanceState, nav: NavEstimate | None, wind: WindEstim
                            f'{mission.flare_height_m:.1f} m: flare, release cluster')
         changes.append(ch)
 
-    handler = {'homing': _homing, 'energy_management': _energy_management,
-               'final_approach': _final_approach, 'flare': _flare, 'landed': _landed}
-    state, cmd, more = handler[state.phase](state, ctx)
+    if _drift_down_due(state, ctx):
+        if not state.drift_down:
+            wind = math.hypot(*ctx.wind_ne_mps)
+            state = replace(state, drift_down=True, drift_side=0)
+            state, ch = _enter(state, 'final_approach', t_s,
+                               f'wind {wind:.1f} m/s, {wind / params.airspeed_mps:.2f} of the '
+                               f'airspeed, gusty: drift-down approach onto the target')
+            changes.append(ch)
+        state, cmd, more = _drift_down(state, ctx)
+    else:
+        handler = {'homing': _homing, 'energy_management': _energy_management,
+                   'final_approach': _final_approach, 'flare': _flare, 'landed': _landed}
+        state, cmd, more = handler[state.phase](state, ctx)
     changes.extend(more)
     state = replace(state, command=cmd, t_last_s=t_s)
     return state, cmd, tuple(changes)
@@ -1430,6 +1445,90 @@ def _crab(state: GuidanceState, ctx: _Ctx, line_heading: float, along: float, cr
     lookahead = max(min(p.line_lookahead_turn_radii * r, along), CRAB_MIN_LOOKAHEAD_M)
     return _track_line(replace(state, s_turn_sign=0), ctx, line_heading, cross, required,
                        brake, wind, lookahead)
+
+
+# --- drift-down: homing in the air mass when the wind is near the airspeed -------------------
+
+def _drift_down_due(state: GuidanceState, ctx: _Ctx) -> bool:
+    """Is (or stays) the drift-down approach flown?  Once engaged it is kept to the flare;
+    it engages in gusty air on a converged wind of at least ``drift_down_wind_ratio`` of
+    the airspeed."""
+    p = ctx.params
+    if p.drift_down_wind_ratio <= 0.0 or state.phase not in (
+            'homing', 'energy_management', 'final_approach'):
+        return False
+    if state.drift_down:
+        return True
+    return (not ctx.wind_note and _gusty(state, p)
+            and math.hypot(*ctx.wind_ne_mps) >= p.drift_down_wind_ratio * p.airspeed_mps)
+
+
+def _gust_weight(tau_s: float, t_s: float) -> float:
+    """Mean over the next ``t_s`` of a gust decaying as exp(-t / tau_s), per unit gust."""
+    if t_s <= 1e-6:
+        return 1.0
+    return tau_s / t_s * (1.0 - math.exp(-t_s / tau_s))
+
+
+def _drift_down(state: GuidanceState, ctx: _Ctx):
+    """One step of the drift-down approach (``drift_down``): hold station where the last
+    ``drift_down_final_s`` into the wind start, then fly them; on the fast wind and sink
+    of the crab weighed against their means over the time left; brakes off (the most
+    airspeed into the wind)."""
+    p = ctx.params
+    state, wind_fast, sink_fast = _crab_wind(state, ctx)
+    mean = state.wind_mean_ne_mps or wind_fast
+    # the mean sink: the vertical speed low-passed over drift_down_sink_time_s (the
+    # adapted sink follows the gusts too closely to be extrapolated over minutes)
+    sink_mean = state.drift_sink_mps
+    dt = ctx.t_s - state.t_last_s
+    if sink_mean is None:
+        sink_mean = p.sink_rate_mps
+    elif dt > 0.0 and math.isfinite(ctx.v_down_mps):
+        a = 1.0 - math.exp(-dt / p.drift_down_sink_time_s)
+        sink_mean += a * (ctx.v_down_mps - sink_mean)
+    sink_mean = max(sink_mean, 0.5 * p.sink_rate_mps)
+    state = replace(state, drift_sink_mps=sink_mean)
+    h_avail = max(ctx.height_m - ctx.mission.flare_height_m, 0.0)
+    # a gust is expected to decay over the gust time: the mean over the time left
+    # weighs the fast measurement by g(t_go) and the slow mean by 1 - g
+    t_go = h_avail / sink_mean
+    for _ in range(2):
+        g = _gust_weight(p.drift_down_gust_time_s, t_go)
+        sink = max(sink_mean + g * (sink_fast - sink_mean), 0.5 * sink_mean)
+        t_go = h_avail / sink
+    g = _gust_weight(p.drift_down_gust_time_s, t_go)
+    wind = (mean[0] + g * (wind_fast[0] - mean[0]), mean[1] + g * (wind_fast[1] - mean[1]))
+    va = p.airspeed_mps
+    upwind = (math.atan2(-mean[1], -mean[0]) if math.hypot(*mean) > p.calm_wind_mps
+              else ctx.heading_rad)
+    # the flare is flown on from where it starts: aim that far short of the target
+    t_flare = ctx.mission.flare_height_m / p.sink_rate_mps
+    aim = dd.station_ne_m(ctx.mission.target_ne_m, wind, va, upwind, t_flare)
+    if t_go > p.drift_down_final_s:
+        station = dd.station_ne_m(aim, wind, va, upwind, p.drift_down_final_s)
+        # kept upwind by what gusts above the airspeed are expected to push it back by
+        margin = p.drift_down_upwind_margin_mps * (t_go - p.drift_down_final_s)
+        station = (station[0] + margin * math.cos(upwind),
+                   station[1] + margin * math.sin(upwind))
+        side = state.drift_side
+        if side == 0:
+            side = 1 if pl.wrap_pi(ctx.heading_rad - upwind) >= 0.0 else -1
+        d = dd.hold_demand(ctx.pos_ne_m, station, wind, va, upwind, side,
+                           p.drift_down_converge_s,
+                           p.drift_down_half_width_turn_radii * p.turn_radius_m)
+        psi_d, side = d.heading_rad, d.side
+        what = (f'holding station {d.station_error_m:.0f} m off, '
+                f'{math.degrees(d.offset_rad):.0f} deg off into the wind')
+    else:
+        side = state.drift_side
+        psi_d, miss = dd.final_heading_rad(ctx.pos_ne_m, aim, wind, va, t_go, upwind,
+                                           p.drift_down_final_cone_rad)
+        what = f'final into the wind, {miss:.0f} m predicted miss'
+    state = replace(state, drift_side=side,
+                    status=ctx.status(f'drift-down, {t_go:.0f} s to go: {what}'))
+    turn = _heading_turn(psi_d, ctx.heading_rad, p)
+    return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
 
 
 # --- weave: a detour off the final line burns the excess the brake cannot ---------------------

@@ -190,6 +190,35 @@ class GuidanceParams:
         20.0, ge=0.0, doc='final_crab: the last seconds of the descent [s] are flown on the '
                           'line (the angle is limited to what the planned turn rate can '
                           'take back before them)')
+    drift_down_wind_ratio: float = _f(
+        0.0, ge=0.0, le=2.0, doc='in gusty air (crab_min_gust_sigma_mps), once the wind '
+                                 'estimate is at least this fraction of the airspeed: the '
+                                 'drift-down approach (station held upwind, then the last '
+                                 'seconds into the wind, see drift_down) instead of the '
+                                 'pattern (0: off)')
+    drift_down_final_s: float = _f(
+        15.0, ge=0.0, doc='drift-down: its last seconds [s] are flown within '
+                          'drift_down_final_cone_rad of into the wind')
+    drift_down_final_cone_rad: float = _f(
+        0.8, gt=0.0, le=math.pi, doc='drift-down: the heading cone about into the wind of '
+                                     'the last drift_down_final_s [rad]')
+    drift_down_gust_time_s: float = _f(
+        20.0, gt=0.0, doc='drift-down: a gust (fast wind and sink less their means) is '
+                          'expected to decay over this time [s]; the wind and sink over '
+                          'the time left weigh it accordingly')
+    drift_down_sink_time_s: float = _f(
+        60.0, gt=0.0, doc='drift-down: time constant [s] of the mean sink rate it '
+                          'extrapolates (from the adapted sink at engagement)')
+    drift_down_converge_s: float = _f(
+        5.0, gt=0.0, doc='drift-down: it flies the ground velocity (station - position) / '
+                          'this time [s] to its station')
+    drift_down_upwind_margin_mps: float = _f(
+        1.0, ge=0.0, doc='drift-down: its station is kept upwind by this speed [m/s] times '
+                         'the time left before the final (gusts above the airspeed push '
+                         'it back downwind; it can always go downwind)')
+    drift_down_half_width_turn_radii: float = _f(
+        0.5, gt=0.0, doc='drift-down: its weave across the wind reverses this far beyond the '
+                         'station [turn radii]')
     wind_mean_time_s: float = _f(
         30.0, gt=0.0, doc='racetrack: its final heading is into the wind estimate '
                           'low-passed with this time constant [s] (turbulence swings '
