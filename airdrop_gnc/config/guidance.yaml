@@ -69,6 +69,14 @@ guidance:
       crab_reserve_sigmas: 0.5
       crab_reserve_time_s: 20.0
       crab_straight_s: 20.0
+      drift_down_wind_ratio: 0.7
+      drift_down_final_s: 15.0
+      drift_down_final_cone_rad: 0.8
+      drift_down_gust_time_s: 20.0
+      drift_down_sink_time_s: 60.0
+      drift_down_converge_s: 5.0
+      drift_down_upwind_margin_mps: 1.0
+      drift_down_half_width_turn_radii: 0.5
       wind_mean_time_s: 30.0
       pattern_leg_max_factor: 1.5
       pattern_final_max_factor: 4.0

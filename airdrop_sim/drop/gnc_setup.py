@@ -72,7 +72,12 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         # there, the crab to the end, its last stretch what the largest offset takes to
         # turn back (snowflake calm seeds 0-7: median 7 m instead of 20 m; on gpdas,
         # whose S-turns end 900 m out, it made them worse: 18 m worst instead of 11 m)
-        crab_when_close=radius < 100.0)
+        crab_when_close=radius < 100.0,
+        # gusty air with a wind of 0.7 of the airspeed or more (snowflake in the turbulent
+        # scenario: 7 m/s on 7.8 m/s): no pattern and no final leg into it; hold station
+        # upwind, then the last 15 s into the wind (snowflake turbulent seeds 0-39:
+        # median 35 m, p95 114 m; the racetrack gave 105 m, p95 725 m on seeds 0-19)
+        drift_down_wind_ratio=0.7)
     guidance = dataclasses.replace(guidance, crab_calm_straight_s=round(
         guidance.s_turn_max_angle_rad / guidance.plan_turn_rate_radps, 1))
     turn = TurnControllerParams(turn_rate_per_delta_a_radps=vehicle.turn_rate_per_delta_a_radps,

@@ -136,6 +136,20 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
     assert 'release.height_m' in capsys.readouterr().err
 
 
+@pytest.mark.slow
+def test_turbulent_snowflake_drifts_down_within_45_m_median():
+    """snowflake in `turbulent` (7 m/s on a 7.8 m/s airspeed) holds station upwind and
+    drifts down: seeds 0-9 land 51, 17, 13, 27, 25, 53, 171, 37, 32, 70 m off (median
+    34 m; seeds 0-39: 35 m).  The racetrack before it: 69, 72, 147, 18, 50, 13, 114, 247,
+    8, 32 m (median 60 m), 968 m on seed 10."""
+    drops = fly_seeds(load_params('snowflake'), load_scenario('turbulent'), range(10))
+    misses = [d['miss_m'] for d in drops]
+    print('snowflake turbulent misses', [round(m, 1) for m in misses])
+    assert all(any(p['name'] == 'flare' for p in d['phases']) for d in drops)
+    assert np.median(misses) <= 45.0
+    assert max(misses) <= 200.0
+
+
 @pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not yet accurate: with the '
                    'graph\'s transport delays and the defaults (racetrack, final-line crab '
                    'with its widening corridor and height reserve, wind-finding turn and '
