@@ -31,6 +31,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from airdrop_gnc.guidance.planner import wrap_pi
+
 __all__ = ['HoldDemand', 'final_heading_rad', 'hold_demand', 'station_ne_m']
 
 FINAL_HEADING_SAMPLES = 41     # headings tried across the final cone
@@ -55,10 +57,6 @@ class HoldDemand:
 
 def _unit(b: float) -> tuple[float, float]:
     return math.cos(b), math.sin(b)
-
-
-def _wrap_pi(a: float) -> float:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def station_ne_m(target_ne_m, wind_ne_mps, airspeed_mps: float, upwind_heading_rad: float,
@@ -86,8 +84,8 @@ def hold_demand(pos_ne_m, station_ne, wind_ne_mps, airspeed_mps: float,
     if math.hypot(an, ae) >= airspeed_mps:
         # the ground velocity wanted is out of reach: the nearest one there is
         heading = math.atan2(ae, an)
-        return HoldDemand(heading_rad=_wrap_pi(heading), side=side,
-                          offset_rad=abs(_wrap_pi(heading - upwind_heading_rad)),
+        return HoldDemand(heading_rad=wrap_pi(heading), side=side,
+                          offset_rad=abs(wrap_pi(heading - upwind_heading_rad)),
                           station_error_m=math.hypot(en, ee))
     wind_down = -(wind_ne_mps[0] * un + wind_ne_mps[1] * ue)
     want_down = -(en * un + ee * ue) / converge_s
@@ -96,7 +94,7 @@ def hold_demand(pos_ne_m, station_ne, wind_ne_mps, airspeed_mps: float,
     offset = 0.0 if c >= 1.0 else math.pi if c <= -1.0 else math.acos(c)
     if side * -(en * rn + ee * re) >= half_width_m:      # beyond the station on this side
         side = -side
-    return HoldDemand(heading_rad=_wrap_pi(upwind_heading_rad + side * offset), side=side,
+    return HoldDemand(heading_rad=wrap_pi(upwind_heading_rad + side * offset), side=side,
                       offset_rad=offset, station_error_m=math.hypot(en, ee))
 
 
@@ -117,4 +115,4 @@ def final_heading_rad(pos_ne_m, target_ne_m, wind_ne_mps, airspeed_mps: float, t
                           - target_ne_m[1])
         if miss < best[1] - 1e-9:
             best = (psi, miss)
-    return _wrap_pi(best[0]), best[1]
+    return wrap_pi(best[0]), best[1]
