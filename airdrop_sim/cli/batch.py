@@ -48,7 +48,7 @@ def main(argv=None) -> int:
 
     def body():
         from airdrop_sim.drop.batch import fly_seeds
-        from airdrop_sim.drop.stats import accuracy
+        from airdrop_sim.drop.stats import accuracy, floor_medians
         params = load_params(args.preset)
         scenario = load_scenario(args.scenario)
 
@@ -61,8 +61,11 @@ def main(argv=None) -> int:
         nav_keys = drops[0]['navigation'].keys()
         nav_mean = {k: float(np.mean([d['navigation'][k] for d in drops])) for k in nav_keys}
         wall = float(np.mean([d['wall_s'] for d in drops]))
+        floor = floor_medians(drops)
         out = {'preset': params.name, 'scenario': scenario.name, 'accuracy': acc,
-               'navigation_mean': nav_mean, 'wall_s_per_drop': wall, 'drops': drops}
+               'navigation_mean': nav_mean, 'wall_s_per_drop': wall,
+               'floor_median_m': [{'horizon_s': h, 'median_m': m} for h, m in floor.items()],
+               'drops': drops}
         if args.json:
             print_json(out)
         else:
@@ -71,6 +74,8 @@ def main(argv=None) -> int:
                   f'{acc["worst_m"]:.1f} m; nav horizontal rms '
                   f'{nav_mean["horizontal_rms_m"]:.2f} m, heading rms '
                   f'{nav_mean["heading_rms_deg"]:.2f} deg; {wall:.1f} s wall per drop')
+            print('floor, median miss left if guidance stopped correcting T s before '
+                  'touchdown: ' + ', '.join(f'{h:g} s: {m:.1f} m' for h, m in floor.items()))
     return run(body)
 
 

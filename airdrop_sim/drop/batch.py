@@ -25,16 +25,22 @@ def default_workers() -> int:
 
 def _fly(params: ModelParams, scenario: Scenario, seed: int) -> dict:
     from airdrop_sim.drop.run import run_drop
+    from airdrop_sim.drop.floor import uncorrected_miss_ne_m
     from airdrop_sim.drop.stats import navigation_errors
     r = run_drop(params, scenario, seed)
-    return {'seed': seed, **r.summary, 'navigation': navigation_errors(r.record)}
+    floor = [{'horizon_s': h, 'miss_ne_m': list(ne)}
+             for h, ne in uncorrected_miss_ne_m(r.record).items()]
+    return {'seed': seed, **r.summary, 'navigation': navigation_errors(r.record),
+            'uncorrected_miss': floor}
 
 
 def fly_seeds(params: ModelParams, scenario: Scenario, seeds: Sequence[int], *,
               workers: Optional[int] = None,
               on_drop: Optional[Callable[[dict], None]] = None) -> list[dict]:
     """Fly ``scenario`` once per seed; one dict per drop in the order of ``seeds``: the
-    ``airdrop-sim`` summary plus ``seed`` and ``navigation`` (``navigation_errors``).
+    ``airdrop-sim`` summary plus ``seed``, ``navigation`` (``navigation_errors``) and
+    ``uncorrected_miss`` (``floor.uncorrected_miss_ne_m``: a list of ``horizon_s``,
+    ``miss_ne_m``).
 
     ``workers``: processes (default ``default_workers()``; 1 flies here, in this
     process).  ``on_drop`` is called with each drop as it lands (in landing order).

@@ -39,3 +39,16 @@ def accuracy(misses_m) -> dict:
     return {'drops': int(m.size), 'median_m': float(np.median(m)),
             'p95_m': float(np.percentile(m, 95)), 'worst_m': float(m.max()),
             'mean_m': float(m.mean())}
+
+
+def floor_medians(drops) -> dict[float, float]:
+    """Median over drops of the miss [m] left if guidance stopped correcting T seconds
+    out (the drops' ``uncorrected_miss``), by T [s]; horizons some drop lacks are left
+    out."""
+    by_horizon: dict[float, list] = {}
+    for d in drops:
+        for row in d['uncorrected_miss']:
+            by_horizon.setdefault(float(row['horizon_s']), []).append(
+                math.hypot(*row['miss_ne_m']))
+    n = len(drops)
+    return {h: float(np.median(v)) for h, v in sorted(by_horizon.items()) if len(v) == n}
