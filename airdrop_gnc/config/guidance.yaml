@@ -18,10 +18,10 @@ guidance:
     guidance:
       airspeed_mps: 15.705333565966056
       sink_rate_mps: 3.8475983820645605
-      max_turn_rate_radps: 0.08485371455898028
-      turn_rate_limit_radps: 0.08485371455898028
+      max_turn_rate_radps: 0.08485371455898029
+      turn_rate_limit_radps: 0.08485371455898029
       airspeed_change_full_brake: -0.12553083409597232
-      sink_change_full_brake: -0.13466322511252993
+      sink_change_full_brake: -0.13466322511253004
       brake_lag_s: 0.5
       turn_lag_s: 3.5500000000000003
       turn_rate_filter_s: 1.0
@@ -76,6 +76,9 @@ guidance:
       drift_down_sink_time_s: 60.0
       drift_down_converge_s: 5.0
       drift_down_upwind_margin_mps: 1.0
+      drift_down_max_offset_rad: 1.5707963267948966
+      drift_down_final_ground_speed_ratio: 1.0
+      drift_down_final_bias_m: 20.0
       drift_down_half_width_turn_radii: 0.5
       wind_mean_time_s: 30.0
       pattern_leg_max_factor: 1.5

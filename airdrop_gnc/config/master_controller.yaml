@@ -28,12 +28,12 @@ master_controller:
       abort_releases_cluster: true
       max_log_entries: 1000
       turn:
-        turn_rate_per_delta_a_radps: 0.1454433887745712
+        turn_rate_per_delta_a_radps: 0.14544338877457086
         yaw_time_constant_s: 2.5500000000000003
         kp: 1.0
         ki_per_s: 1.0
         delta_a_max: 0.6
-        turn_rate_limit_radps: 0.08485371455898028
+        turn_rate_limit_radps: 0.08485371455898029
         heading_gain_per_s: 0.3
         measurement_filter_s: 1.0
       allocation:

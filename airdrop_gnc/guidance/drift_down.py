@@ -18,10 +18,13 @@ lands from there:
   ``acos(wind / airspeed)``), and across it the surplus weaves: the side of the offset
   swaps each time the vehicle is ``half_width_m`` beyond the station on it.  Under
   90 deg of offset a reversal turns through into the wind, so the hold does not loop
-  (each loop would drift a turn's time of wind downwind).
+  (each loop would drift a turn's time of wind downwind).  Near the station the offset
+  may be capped at 90 deg: never faster downwind than the wind, so a lull does not send
+  the vehicle past a station it cannot come back to when the wind returns.
 * **final** (the last ``final_s``): the heading within ``cone_rad`` of into the wind
-  whose straight-line prediction, position + (airspeed heading + wind) t_go, lands
-  nearest the target.
+  (or wider, ``landing_cone_rad``, as far as keeps the ground speed at most a multiple
+  of the airspeed) whose straight-line prediction, position + (airspeed heading +
+  wind) t_go, lands nearest the target.
 
 Headings are radians clockwise from north; positions, winds and velocities north-east.
 """
@@ -33,7 +36,8 @@ from dataclasses import dataclass
 
 from airdrop_gnc.guidance.planner import wrap_pi
 
-__all__ = ['HoldDemand', 'final_heading_rad', 'hold_demand', 'station_ne_m']
+__all__ = ['HoldDemand', 'final_heading_rad', 'hold_demand', 'landing_cone_rad',
+           'station_ne_m']
 
 FINAL_HEADING_SAMPLES = 41     # headings tried across the final cone
 
@@ -70,32 +74,54 @@ def station_ne_m(target_ne_m, wind_ne_mps, airspeed_mps: float, upwind_heading_r
 
 def hold_demand(pos_ne_m, station_ne, wind_ne_mps, airspeed_mps: float,
                 upwind_heading_rad: float, side: int, converge_s: float,
-                half_width_m: float) -> HoldDemand:
+                half_width_m: float, max_offset_rad: float = math.pi,
+                cap_within_m: float = math.inf) -> HoldDemand:
     """The heading that holds the station (see the module): along the wind it flies the
     ground speed (station - position) / ``converge_s`` by its offset from into the wind
     (``upwind_heading_rad``); across it, it weaves on ``side``, reversing
-    ``half_width_m`` beyond the station."""
+    ``half_width_m`` beyond the station.  The heading stays within ``max_offset_rad``
+    of into the wind (pi/2: never faster downwind than the wind carries it, so a lull
+    does not send it past a station it cannot come back to) while the station is less
+    than ``cap_within_m`` downwind of it (from farther, the turn back is in time)."""
     un, ue = _unit(upwind_heading_rad)
     rn, re = -ue, un                                   # across the wind, to the right
     en, ee = station_ne[0] - pos_ne_m[0], station_ne[1] - pos_ne_m[1]
     side = 1 if side >= 0 else -1
+    if -(en * un + ee * ue) >= cap_within_m:
+        max_offset_rad = math.pi
     an = en / converge_s - wind_ne_mps[0]
     ae = ee / converge_s - wind_ne_mps[1]
     if math.hypot(an, ae) >= airspeed_mps:
         # the ground velocity wanted is out of reach: the nearest one there is
-        heading = math.atan2(ae, an)
-        return HoldDemand(heading_rad=wrap_pi(heading), side=side,
-                          offset_rad=abs(wrap_pi(heading - upwind_heading_rad)),
-                          station_error_m=math.hypot(en, ee))
+        off = wrap_pi(math.atan2(ae, an) - upwind_heading_rad)
+        off = math.copysign(min(abs(off), max_offset_rad), off)
+        return HoldDemand(heading_rad=wrap_pi(upwind_heading_rad + off), side=side,
+                          offset_rad=abs(off), station_error_m=math.hypot(en, ee))
     wind_down = -(wind_ne_mps[0] * un + wind_ne_mps[1] * ue)
     want_down = -(en * un + ee * ue) / converge_s
     # ground speed downwind = wind_down - airspeed cos(offset)
     c = (wind_down - want_down) / airspeed_mps
-    offset = 0.0 if c >= 1.0 else math.pi if c <= -1.0 else math.acos(c)
+    offset = min(0.0 if c >= 1.0 else math.pi if c <= -1.0 else math.acos(c), max_offset_rad)
     if side * -(en * rn + ee * re) >= half_width_m:      # beyond the station on this side
         side = -side
     return HoldDemand(heading_rad=wrap_pi(upwind_heading_rad + side * offset), side=side,
                       offset_rad=offset, station_error_m=math.hypot(en, ee))
+
+
+def landing_cone_rad(wind_mps: float, airspeed_mps: float, ground_speed_ratio: float,
+                     min_cone_rad: float) -> float:
+    """Half-angle [rad] off into the wind of the headings whose ground speed is at most
+    ``ground_speed_ratio`` times the airspeed (wind ``wind_mps`` [m/s]), at least
+    ``min_cone_rad``: with less wind the final may turn further off it without landing
+    faster than in still air (ratio 1).  Ratio 0: ``min_cone_rad``."""
+    if ground_speed_ratio <= 0.0:
+        return min_cone_rad
+    if wind_mps <= 0.0:                 # every heading lands at the airspeed
+        return math.pi if ground_speed_ratio >= 1.0 else min_cone_rad
+    va = airspeed_mps
+    # |va u - w|^2 <= (f va)^2  <=>  cos(off) >= (w^2 + (1 - f^2) va^2) / (2 va w)
+    c = (wind_mps ** 2 + (1.0 - ground_speed_ratio ** 2) * va ** 2) / (2.0 * va * wind_mps)
+    return max(min_cone_rad, math.acos(max(-1.0, min(1.0, c))))
 
 
 def final_heading_rad(pos_ne_m, target_ne_m, wind_ne_mps, airspeed_mps: float, t_go_s: float,

@@ -1508,7 +1508,8 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
     if t_go > p.drift_down_final_s:
         station = dd.station_ne_m(aim, wind, va, upwind, p.drift_down_final_s)
         # kept upwind by what gusts above the airspeed are expected to push it back by
-        margin = p.drift_down_upwind_margin_mps * (t_go - p.drift_down_final_s)
+        margin = (p.drift_down_upwind_margin_mps * (t_go - p.drift_down_final_s)
+                  + p.drift_down_final_bias_m)
         station = (station[0] + margin * math.cos(upwind),
                    station[1] + margin * math.sin(upwind))
         side = state.drift_side
@@ -1516,14 +1517,24 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
             side = 1 if pl.wrap_pi(ctx.heading_rad - upwind) >= 0.0 else -1
         d = dd.hold_demand(ctx.pos_ne_m, station, wind, va, upwind, side,
                            p.drift_down_converge_s,
-                           p.drift_down_half_width_turn_radii * p.turn_radius_m)
+                           p.drift_down_half_width_turn_radii * p.turn_radius_m,
+                           p.drift_down_max_offset_rad,
+                           # a half turn back into the wind drifts this far downwind
+                           (math.hypot(*wind) + va) * (math.pi / p.max_turn_rate_radps
+                                                       + p.turn_lag_s))
         psi_d, side = d.heading_rad, d.side
         what = (f'holding station {d.station_error_m:.0f} m off, '
                 f'{math.degrees(d.offset_rad):.0f} deg off into the wind')
     else:
         side = state.drift_side
-        psi_d, miss = dd.final_heading_rad(ctx.pos_ne_m, aim, wind, va, t_go, upwind,
-                                           p.drift_down_final_cone_rad)
+        # the bias shrinks to nothing at touchdown: upwind in hand until the end
+        b = p.drift_down_final_bias_m * t_go / p.drift_down_final_s
+        aim_now = (aim[0] + b * math.cos(upwind), aim[1] + b * math.sin(upwind))
+        cone = dd.landing_cone_rad(math.hypot(*wind), va,
+                                   p.drift_down_final_ground_speed_ratio,
+                                   p.drift_down_final_cone_rad)
+        psi_d, miss = dd.final_heading_rad(ctx.pos_ne_m, aim_now, wind, va, t_go, upwind,
+                                           cone)
         what = f'final into the wind, {miss:.0f} m predicted miss'
     state = replace(state, drift_side=side,
                     status=ctx.status(f'drift-down, {t_go:.0f} s to go: {what}'))

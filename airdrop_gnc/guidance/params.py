@@ -216,6 +216,21 @@ class GuidanceParams:
         1.0, ge=0.0, doc='drift-down: its station is kept upwind by this speed [m/s] times '
                          'the time left before the final (gusts above the airspeed push '
                          'it back downwind; it can always go downwind)')
+    drift_down_max_offset_rad: float = _f(
+        math.pi, gt=0.0, le=math.pi, doc='drift-down: the hold keeps its heading within '
+                                         'this of into the wind [rad] while its station '
+                                         'is nearer downwind than a half turn drifts it '
+                                         '(pi/2: never faster downwind than the wind; pi: '
+                                         'off)')
+    drift_down_final_ground_speed_ratio: float = _f(
+        0.0, ge=0.0, le=2.0, doc='drift-down: the final may turn further off the wind than '
+                                 'drift_down_final_cone_rad while the ground speed stays at '
+                                 'most this times the airspeed (1: a still-air '
+                                 'landing\'s; 0: the cone only)')
+    drift_down_final_bias_m: float = _f(
+        0.0, ge=0.0, doc='drift-down: the hold\'s station and the start of the final are '
+                         'this far [m] further upwind; the final\'s aim comes back onto '
+                         'the target at touchdown (short is not made up)')
     drift_down_half_width_turn_radii: float = _f(
         0.5, gt=0.0, doc='drift-down: its weave across the wind reverses this far beyond the '
                          'station [turn radii]')

@@ -64,19 +64,24 @@ def test_in_a_wind_stronger_than_the_airspeed_it_heads_for_the_nearest_ground_ve
     assert d.heading_rad == pytest.approx(math.atan2(-9.0, -10.0))
 
 
-def fly_hold(start_ne, wind_ne, seconds, psi=0.0, dt=0.1):
-    """Ground-frame closed loop; returns the distances from the station over time."""
+def fly_hold(start_ne, wind_ne, seconds, psi=0.0, dt=0.1, max_offset=math.pi,
+             cap_within=math.inf, east=None):
+    """Ground-frame closed loop; returns the distances from the station over time (and
+    appends the east positions to ``east``)."""
     pos = np.array(start_ne, dtype=float)
     side = 1
     station = (0.0, 0.0)
     dist = []
     for _ in range(int(seconds / dt)):
-        d = dd.hold_demand(pos, station, wind_ne, AIRSPEED, UPWIND, side, 8.0, 35.0)
+        d = dd.hold_demand(pos, station, wind_ne, AIRSPEED, UPWIND, side, 8.0, 35.0,
+                           max_offset, cap_within)
         side = d.side
         err = wrap(d.heading_rad - psi)
         psi += max(-TURN_RATE * dt, min(TURN_RATE * dt, 1.5 * err * dt))
         pos += dt * (AIRSPEED * np.array([math.cos(psi), math.sin(psi)]) + wind_ne)
         dist.append(math.hypot(*pos))
+        if east is not None:
+            east.append(pos[1])
     return np.array(dist)
 
 
@@ -95,6 +100,42 @@ def test_flown_in_a_wind_above_the_airspeed_it_loses_only_the_difference():
     no more (straight into the wind the whole time)."""
     dist = fly_hold((0.0, 0.0), np.array([0.0, 9.0]), 60.0, psi=UPWIND)
     assert dist[-1] == pytest.approx(1.2 * 60.0, rel=0.1)
+
+
+def test_near_its_station_the_hold_is_never_faster_downwind_than_the_wind():
+    # 60 m upwind (west) of the station in 5 m/s: closing in 8 s wants 7.5 m/s downwind,
+    # 2.5 m/s more than the wind: past across the wind uncapped, across it capped
+    free = dd.hold_demand((0.0, -60.0), (0.0, 0.0), (0.0, 5.0), AIRSPEED, UPWIND, 1, 8.0, 35.0)
+    assert free.offset_rad > math.pi / 2
+    capped = dd.hold_demand((0.0, -60.0), (0.0, 0.0), (0.0, 5.0), AIRSPEED, UPWIND, 1, 8.0,
+                            35.0, math.pi / 2, 200.0)
+    assert capped.offset_rad == pytest.approx(math.pi / 2)
+    assert capped.heading_rad == pytest.approx(UPWIND + math.pi / 2)
+    # out of reach (300 m upwind wants 37.5 m/s): capped too ...
+    far = dd.hold_demand((0.0, -300.0), (0.0, 0.0), (0.0, 5.0), AIRSPEED, UPWIND, 1, 8.0,
+                         35.0, math.pi / 2)
+    assert far.offset_rad == pytest.approx(math.pi / 2)
+    # ... unless the station is farther downwind than cap_within: then straight downwind
+    far = dd.hold_demand((0.0, -300.0), (0.0, 0.0), (0.0, 5.0), AIRSPEED, UPWIND, 1, 8.0,
+                         35.0, math.pi / 2, 200.0)
+    assert far.heading_rad == pytest.approx(math.pi / 2)
+
+
+@pytest.mark.parametrize('wind', [1.0, 4.0, 7.0])
+def test_the_landing_cone_widens_to_the_still_air_ground_speed(wind):
+    cone = dd.landing_cone_rad(wind, AIRSPEED, 1.0, 0.3)
+    # at its edge the ground speed is the airspeed: |va u - w| = va
+    edge = math.hypot(AIRSPEED * math.cos(cone) - wind, AIRSPEED * math.sin(cone))
+    assert edge == pytest.approx(AIRSPEED)
+    assert cone == pytest.approx(math.acos(wind / (2.0 * AIRSPEED)))
+    assert dd.landing_cone_rad(wind, AIRSPEED, 0.0, 0.3) == 0.3     # ratio 0: the cone only
+    # a ratio whose cone is narrower than the minimum keeps the minimum
+    assert dd.landing_cone_rad(wind, AIRSPEED, 0.2, 0.3) == 0.3
+
+
+def test_in_still_air_the_landing_cone_is_all_or_the_minimum():
+    assert dd.landing_cone_rad(0.0, AIRSPEED, 1.0, 0.3) == math.pi
+    assert dd.landing_cone_rad(0.0, AIRSPEED, 0.9, 0.3) == 0.3
 
 
 def test_the_final_heading_is_the_best_within_the_cone():
@@ -161,11 +202,46 @@ def test_it_engages_in_gusty_air_on_a_wind_near_the_airspeed(wind_ne, sigma, eng
     assert off.drift_down is False
 
 
+def final_offset(params, north_m, wind_ne=(0.0, 7.0), height_m=50.0):
+    """Heading demand's offset from into the wind [rad] in the drift-down final (50 m up:
+    9 s to go), ``north_m`` north of the target's upwind line."""
+    state = dataclasses.replace(guidance_init(MISSION, params, 0.0), started=True,
+                                sink_var_m2ps2=1.4 ** 2)
+    for k in range(4):
+        t = 0.25 * (k + 1)
+        state, cmd, _ = guidance_step(state, nav(t, north_m, 0.0, height_m, UPWIND, wind_ne),
+                                      wind_estimate(t, wind_ne), MISSION, params, t)
+    assert state.drift_down and 'final into the wind' in state.status, state.status
+    return abs(wrap(cmd.heading_demand_rad - UPWIND))
+
+
+def test_the_final_aims_upwind_of_the_target_by_a_bias_that_ends_at_touchdown():
+    # 40 m north of the target, 9 s to go in 7 m/s: it turns south-west onto it; aimed
+    # 20 m x 9/15 further upwind, it turns less far off the wind
+    plain = final_offset(PARAMS, 40.0)
+    biased = final_offset(dataclasses.replace(PARAMS, drift_down_final_bias_m=20.0), 40.0)
+    assert 0.3 < plain < PARAMS.drift_down_final_cone_rad - 0.1
+    assert biased < plain - 0.05
+
+
+def test_the_final_may_turn_as_far_off_the_wind_as_a_still_air_landing_allows():
+    # 100 m north of the target in 5.6 m/s: the 0.8-rad cone holds it at its edge; the
+    # still-air ground speed rule lets it turn up to acos(5.6 / 15.6) = 1.20 rad
+    narrow = final_offset(PARAMS, 100.0, wind_ne=(0.0, 5.6))
+    wide = final_offset(dataclasses.replace(PARAMS, drift_down_final_ground_speed_ratio=1.0),
+                        100.0, wind_ne=(0.0, 5.6))
+    assert narrow == pytest.approx(PARAMS.drift_down_final_cone_rad, abs=0.01)
+    assert narrow + 0.2 < wide <= math.acos(5.6 / (2 * AIRSPEED)) + 0.01
+
+
 def test_drift_down_parameters_are_validated():
     for name, bad in [('drift_down_wind_ratio', -0.1), ('drift_down_final_s', -1.0),
                       ('drift_down_final_cone_rad', 0.0), ('drift_down_final_cone_rad', 4.0),
                       ('drift_down_gust_time_s', 0.0), ('drift_down_sink_time_s', 0.0),
                       ('drift_down_converge_s', 0.0), ('drift_down_upwind_margin_mps', -0.1),
-                      ('drift_down_half_width_turn_radii', 0.0)]:
+                      ('drift_down_half_width_turn_radii', 0.0),
+                      ('drift_down_max_offset_rad', 0.0), ('drift_down_max_offset_rad', 3.5),
+                      ('drift_down_final_ground_speed_ratio', -0.1),
+                      ('drift_down_final_bias_m', -1.0)]:
         with pytest.raises(ParameterError, match=name):
             validate(dataclasses.replace(PARAMS, **{name: bad}))
