@@ -145,8 +145,8 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
 @pytest.mark.slow
 def test_turbulent_snowflake_drifts_down_within_40_m_median():
     """snowflake in `turbulent` (7 m/s on a 7.8 m/s airspeed) holds station upwind and
-    drifts down: seeds 0-9 land 44, 35, 15, 36, 22, 94, 31, 15, 39, 74 m off (median
-    35 m; seeds 0-39: 35 m).  Without the hold's downwind cap, the final's 20 m upwind
+    drifts down: seeds 0-9 land 44, 35, 12, 36, 22, 94, 32, 15, 40, 74 m off (median
+    35 m; seeds 0-39: 34 m, p95 96 m).  Without the hold's downwind cap, the final's 20 m upwind
     start and its wider cone in a lull: 48, 6, 11, 18, 56, 47, 64, 35, 31, 69 m (median
     41 m; seeds 0-39: 45 m, p95 140 m).  The racetrack before the drift-down: median
     105 m, 968 m on seed 10.  (Drops are chaotic: a numpy/scipy build that moves the
