@@ -16,10 +16,15 @@ Design
   matrix with the dt^2 position terms; gaps longer than ``imu_max_step_s`` are split.
 * Updates (Joseph form, symmetrised, multiplicative attitude reset):
   - GNSS position (3) and GNSS velocity (3), two independently gated updates, noise
-    from the fix's own sigmas (with floors);
+    from the fix's own sigmas (with floors); a receiver's height error correlated over
+    ``gnss_vertical_error_time_s`` raises the vertical variance by 1 + 2 tau f (the fixes
+    of one correlation time are not independent, and counted as such they would pull
+    the height onto the receiver's error);
   - baro height = ISA pressure altitude - ground altitude, modelled -down + baro_bias;
-    the bias is set from the first sample (absorbing the ISA offset), then tracked as a
-    random walk, observable against GNSS height;
+    the bias is set from the first sample (absorbing the ISA offset and the GNSS height
+    error of that moment), or with ``baro_reference='drop_zone'`` (a barometer set
+    against the drop zone's reference) starts at 0 with ``init_baro_bias_sigma_m``; then
+    it is tracked as a random walk, observable against GNSS height;
   - magnetometer heading: the measured field is rotated to NED with the estimated
     attitude and the angle of its horizontal part is compared with the reference
     field's.  H is the exact linearisation (-1 on the heading error plus the tilt
@@ -114,6 +119,16 @@ class NavParams:
     gnss_extrapolation_accel_sigma_mps2: float = _f(
         0.3, ge=0.0, doc='unmodelled change of acceleration over the delay of an '
                          'extrapolated fix')
+    gnss_vertical_error_time_s: float = _f(
+        0.0, ge=0.0, doc='time constant of the receiver\'s height error (0: white); each '
+                         'fix\'s vertical variance is raised by 1 + 2 tau f, so a run of '
+                         'correlated fixes weighs about one independent fix per 2 tau')
+    gnss_rate_hz: float = _f(5.0, gt=0.0, le=100.0, doc='fix rate f the above assumes')
+    baro_reference: str = _f('first_sample', choices=('first_sample', 'drop_zone'),
+                             doc='first_sample: the bias absorbs the first sample\'s offset '
+                                 'from the GNSS height; drop_zone: the barometer was set '
+                                 'against the drop zone\'s reference, its bias starts at 0 '
+                                 'with init_baro_bias_sigma_m')
     baro_sigma_m: float = _f(0.5, gt=0.0, doc='baro height white noise')
     baro_bias_walk_m_rts: float = _f(0.05, ge=0.0, doc='baro bias random walk [m/sqrt(s)]')
     mag_sigma_t: float = _f(1.0e-6, gt=0.0, doc='magnetometer noise per axis [T]')
@@ -620,19 +635,27 @@ class _Work:
         height_m += float(x[X_VEL.start + 2]) * (m.t_s - t_node_s)
         down_m = float(x[X_POS.start + 2])
         if not self.baro_bias_set:
-            # First sample: the bias absorbs the whole offset (ISA vs true altitude).
-            x = x.copy()
-            x[X_BARO_BIAS] = height_m + down_m
-            self.x = x
+            self.baro_bias_set = True
+            if self.params.baro_reference == 'first_sample':
+                # the bias absorbs the whole offset (ISA vs true altitude, GNSS error)
+                x = x.copy()
+                x[X_BARO_BIAS] = height_m + down_m
+                self.x = x
+                P = self.P.copy()
+                P[E_BARO_BIAS, :] = 0.0
+                P[:, E_BARO_BIAS] = 0.0
+                P[E_BARO_BIAS, E_BARO_BIAS] = (self.params.init_baro_bias_sigma_m ** 2
+                                               + self.P[E_POS.start + 2, E_POS.start + 2])
+                self.P = P
+                self.counts[_CI['baro_fused']] += 1
+                return
+            # drop_zone: set against the reference, the sample is fused like any other
+            # (the bias's prior is init_baro_bias_sigma_m from the start)
             P = self.P.copy()
             P[E_BARO_BIAS, :] = 0.0
             P[:, E_BARO_BIAS] = 0.0
-            P[E_BARO_BIAS, E_BARO_BIAS] = (self.params.init_baro_bias_sigma_m ** 2
-                                           + self.P[E_POS.start + 2, E_POS.start + 2])
+            P[E_BARO_BIAS, E_BARO_BIAS] = self.params.init_baro_bias_sigma_m ** 2
             self.P = P
-            self.baro_bias_set = True
-            self.counts[_CI['baro_fused']] += 1
-            return
         y = height_m - (-down_m + float(x[X_BARO_BIAS]))
         if self._update_scalar(self.c.h_baro, y, self.params.baro_sigma_m ** 2, self.c.gate1):
             self.counts[_CI['baro_fused']] += 1
@@ -677,7 +700,9 @@ def _gnss_noise(s, params: NavParams):
     if sig_p is None or sig_v is None or np.any(sig_p < 0.0) or np.any(sig_v < 0.0):
         return None
     sh, sv = np.maximum(sig_p, params.gnss_position_sigma_floor_m)
-    r_pos = np.diag([sh * sh, sh * sh, sv * sv])
+    # time-correlated height error: the fixes of one correlation time are not independent
+    inflation = 1.0 + 2.0 * params.gnss_vertical_error_time_s * params.gnss_rate_hz
+    r_pos = np.diag([sh * sh, sh * sh, sv * sv * inflation])
     r_vel = np.diag(np.maximum(sig_v, params.gnss_velocity_sigma_floor_mps) ** 2)
     return r_pos, r_vel
 

@@ -100,6 +100,8 @@ class SensorSpec:
     gnss_delay_s: float = 0.0
     gnss_stamp_at_delivery: bool = False          # a broken receiver driver (negative control)
     gnss_outage_s: tuple | None = None            # (start, end): no fixes with epoch inside
+    gnss_height_offset_m: float = 0.0             # a height error held over the flight (the
+                                                  # correlated error of a receiver, at its worst)
     baro_sigma_m: float = 0.5
     baro_bias0_m: float = 2.0
     baro_drift_mps: float = 0.01
@@ -228,7 +230,8 @@ def make_sensors(truth: Truth, spec: SensorSpec) -> SensorStream:
         t = k * IMU_DT_S
         if spec.gnss_outage_s is not None and spec.gnss_outage_s[0] <= t < spec.gnss_outage_s[1]:
             continue
-        pos = truth.position_ned_m[k] + rng.standard_normal(3) * np.array([sh, sh, sv])
+        pos = (truth.position_ned_m[k] + rng.standard_normal(3) * np.array([sh, sh, sv])
+               - np.array([0.0, 0.0, spec.gnss_height_offset_m]))
         vel = truth.velocity_ned_mps[k] + rng.standard_normal(3) * spec.gnss_velocity_sigma_mps
         stamp = t + spec.gnss_delay_s if spec.gnss_stamp_at_delivery else t
         gnss.append(Gnss(stamp, pos, vel, (sh, sv), spec.gnss_velocity_sigma_mps))
