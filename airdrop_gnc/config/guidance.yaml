@@ -84,7 +84,8 @@ guidance:
       pattern_leg_max_factor: 1.5
       pattern_final_max_factor: 4.0
       pattern_headwind_margin: 0.25
-      weave_final: false
+      weave_final: true
+      weave_max_wind_mps: 2.0
       weave_angle_rad: 0.8
       weave_final_turn_radii: 1.0
       weave_room_turn_radii: 1.0

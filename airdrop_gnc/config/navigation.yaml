@@ -19,8 +19,11 @@ navigation:
       gnss_latency_handling: replay
       gnss_max_age_s: 2.0
       gnss_extrapolation_accel_sigma_mps2: 0.3
+      gnss_vertical_error_time_s: 100.0
+      gnss_rate_hz: 5.0
+      baro_reference: drop_zone
       baro_sigma_m: 0.5
-      baro_bias_walk_m_rts: 0.05
+      baro_bias_walk_m_rts: 0.024972641581001227
       mag_sigma_t: 1.0e-06
       mag_heading_sigma_floor_rad: 0.01
       mag_corrects_tilt: false
@@ -32,7 +35,7 @@ navigation:
       init_heading_sigma_rad: 0.35
       init_gyro_bias_sigma_radps: 0.02
       init_accel_bias_sigma_mps2: 0.2
-      init_baro_bias_sigma_m: 3.0
+      init_baro_bias_sigma_m: 1.6648427720667485
       valid_position_sigma_max_m: 30.0
     wind:
       wind_walk_mps_rts: 0.05

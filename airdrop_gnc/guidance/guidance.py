@@ -1243,7 +1243,8 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
                   else 'final line, last S-turn leg back to the line')
     else:
         s_sign = 0
-        if (p.weave_final and required > 0.0 and glide_max > p.s_turn_trigger_ratio * required
+        if (p.weave_final and math.hypot(*ctx.wind_ne_mps) <= p.weave_max_wind_mps
+                and required > 0.0 and glide_max > p.s_turn_trigger_ratio * required
                 and along > (p.weave_final_turn_radii + p.weave_room_turn_radii) * r
                 and _weave_may_start(ctx, line_heading, cross)):
             side = _weave_side(ctx, line_heading, cross)

@@ -261,6 +261,10 @@ class GuidanceParams:
                                       'takes the intercept\'s Dubins word, which flips on '
                                       'near-ties, so centimetre differences in the '
                                       'estimate change the landing by metres')
+    weave_max_wind_mps: float = _f(
+        100.0, gt=0.0, doc='the weave starts only in a wind estimate up to this [m/s] '
+                           '(the default: in any wind); its way back is planned in the air '
+                           'mass, and in a steady 5 m/s it came back short')
     weave_angle_rad: float = _f(0.8, gt=0.0, lt=math.pi / 2,
                                 doc='course offset from the line of the outward leg [rad]')
     weave_final_turn_radii: float = _f(

@@ -14,10 +14,13 @@ from airdrop_gnc.guidance.params import GuidanceParams
 from airdrop_gnc.navigation.ekf import NavParams
 from airdrop_gnc.navigation.wind import WindParams as WindEstimatorParams
 from airdrop_sim.drop.vehicle import VehicleFigures
+from airdrop_sim.environment import isa_density_kgpm3
 from airdrop_sim.hardware.steering import SteeringParams
 from airdrop_sim.scenario import Scenario
 
 DELTA_A_MAX = 0.6        # asymmetric brake guidance may use, fraction of the stroke
+STANDARD_GRAVITY_MPS2 = 9.80665
+MIN_BARO_BIAS_SIGMA_M = 0.1   # the filter's prior on a perfect barometer's bias [m]
 
 
 @dataclass(frozen=True)
@@ -73,6 +76,11 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         # turn back (snowflake calm seeds 0-7: median 7 m instead of 20 m; on gpdas,
         # whose S-turns end 900 m out, it made them worse: 18 m worst instead of 11 m)
         crab_when_close=radius < 100.0,
+        # on a cargo canopy's final line in calm air, the little height the brake cannot
+        # burn (the barometer's few metres are four times that along the glide) is burnt
+        # on a detour off the line: gpdas calm seeds 0-7, median 2.5 m, worst 12 m instead
+        # of 5 m, 34 m; in a steady 5 m/s its way back came short (median 11 m, not 8 m)
+        weave_final=radius >= 100.0, weave_max_wind_mps=2.0,
         # gusty air with a wind of 0.7 of the airspeed or more (snowflake in the turbulent
         # scenario: 7 m/s on 7.8 m/s): no pattern and no final leg into it; hold station
         # upwind, then the last 15 s into the wind; the hold never runs downwind faster
@@ -97,10 +105,29 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
                       expected_glide_ratio=min(10.0, vehicle.glide_ratio),
                       final_approach_length_m=max(100.0, math.ceil(2.0 * radius)),
                       flare_height_m=max(3.0, min(10.0, 2.0 * vehicle.sink_rate_mps)))
-    nav = NavParams(ground_altitude_msl_m=scenario.drop_zone.ground_altitude_m,
-                    earth_field_ned_t=tuple(scenario.sensors.magnetometer.earth_field_ned_t))
+    nav = nav_params(scenario)
     wind = WindEstimatorParams(initial_airspeed_mps=vehicle.airspeed_mps)
     return GncConfig(mission, guidance, master, nav, wind, steering)
+
+
+def nav_params(scenario: Scenario) -> NavParams:
+    """The filter tuned to the sensors' data sheet: the barometer set against the drop
+    zone before release (its bias and drift in metres at the ground), the receiver's
+    height error correlated over its time constant (so the barometer, not the GNSS
+    height, holds the height near the ground: 3 m of GNSS height error is 12 m along a
+    glide of 4)."""
+    sensors, ground = scenario.sensors, scenario.drop_zone.ground_altitude_m
+    pa_per_m = isa_density_kgpm3(ground) * STANDARD_GRAVITY_MPS2
+    baro = sensors.baro
+    return NavParams(ground_altitude_msl_m=ground,
+                     earth_field_ned_t=tuple(sensors.magnetometer.earth_field_ned_t),
+                     baro_reference='drop_zone',
+                     init_baro_bias_sigma_m=max(
+                         MIN_BARO_BIAS_SIGMA_M,
+                         math.hypot(baro.bias_pa, baro.bias_initial_sigma_pa) / pa_per_m),
+                     baro_bias_walk_m_rts=baro.bias_drift_pa_per_rts / pa_per_m,
+                     gnss_vertical_error_time_s=sensors.gnss.position_correlation_time_s,
+                     gnss_rate_hz=sensors.gnss.rate_hz)
 
 
 def with_target(config: GncConfig, target_ne_m) -> GncConfig:

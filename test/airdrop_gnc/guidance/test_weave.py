@@ -114,10 +114,26 @@ def test_once_the_detour_has_burnt_the_excess_it_flies_back():
     assert state.status.startswith('final line'), state.status
 
 
+def test_in_a_wind_above_its_limit_no_weave():
+    """The same high pose as above, in a 3 m/s wind estimate: with weave_max_wind_mps
+    2 m/s the line is flown; at 4 m/s allowed the weave turns out (a tailwind: higher
+    still above the slope)."""
+    along, wind = 500.0, WindEstimate(t_s=0.0, wind_ned_mps=np.array([3.0, 0.0, 0.0]),
+                                      airspeed_mps=15.7, covariance=np.eye(3), converged=True)
+    for limit, weaves in ((2.0, False), (4.0, True)):
+        params = dataclasses.replace(PARAMS, weave_max_wind_mps=limit)
+        state, _, _ = guidance_step(
+            on_line_state(), nav(0.0, flare_point_north_m() - along, 0.0,
+                                 slope_height_m(along) + 15.0, 0.2), wind, MISSION, params, 0.0)
+        assert ('weave out' in state.status) == weaves, (limit, state.status)
+
+
 def test_weave_parameters_are_validated():
     from airdrop_sim.params_io import ParameterError, validate
     with pytest.raises(ParameterError, match='weave_angle_rad'):
         validate(dataclasses.replace(PARAMS, weave_angle_rad=2.0))
+    with pytest.raises(ParameterError, match='weave_max_wind_mps'):
+        validate(dataclasses.replace(PARAMS, weave_max_wind_mps=0.0))
 
 
 # --- closed loop: the 3-DoF kinematic plant of kinematic_plant.py ----------------------------

@@ -31,18 +31,14 @@ def drop(preset, scenario, seed=0):
     return _cache[key]
 
 
-# Seed 0 with the defaults (energy management on the racetrack) lands, on numpy 2.4.6 /
-# scipy 1.17.1 / numba 0.68.1, gpdas calm 16.5 m (3.8 m on the build before), gpdas
-# steady_wind 5.2 m, snowflake calm 2.1 m (14.8 m before its calm-air crab), snowflake
-# steady_wind 8.1 m; seeds 0-7 are in the README's accuracy table.
+# Seed 0 with the defaults (energy management on the racetrack, the filter's height held
+# by the drop-zone-referenced barometer, the weave on gpdas's calm final) lands gpdas calm
+# 6.3 m (16.5 m with the height pulled onto the receiver's error), gpdas steady_wind
+# 8.7 m, snowflake calm 5.9 m, snowflake steady_wind 8.2 m; seeds 0-7 are in the README's
+# accuracy table.
 @pytest.mark.parametrize('preset, scenario', [
-    pytest.param('gpdas', 'calm', marks=pytest.mark.xfail(
-        strict=True, reason='on numpy 2.4.6 / scipy 1.17.1 / numba 0.68.1 (AMD EPYC) the '
-        'trim moves in its last digits and gpdas calm seeds 0-7 land 16.5, 19.6, 6.3, 9.4, '
-        '15.3, 2.0, 8.3, 1.9 m (median 8.9 m; the build before: 3.8, 9.4, 11.4, 1.8, 8.5, '
-        '2.6, 10.7, 0.8 m): the calm landing of the big canopy is that sensitive to '
-        'them')),
-    ('gpdas', 'steady_wind'), ('snowflake', 'calm'), ('snowflake', 'steady_wind')])
+    ('gpdas', 'calm'), ('gpdas', 'steady_wind'), ('snowflake', 'calm'),
+    ('snowflake', 'steady_wind')])
 def test_lands_within_15_m(preset, scenario):
     s = drop(preset, scenario).summary
     assert set(s) == SUMMARY_KEYS
