@@ -1452,16 +1452,19 @@ def _crab(state: GuidanceState, ctx: _Ctx, line_heading: float, along: float, cr
 
 def _drift_down_due(state: GuidanceState, ctx: _Ctx) -> bool:
     """Is (or stays) the drift-down approach flown?  Once engaged it is kept to the flare;
-    it engages in gusty air on a converged wind of at least ``drift_down_wind_ratio`` of
-    the airspeed."""
+    it engages in gusty air on a converged wind whose ``wind_mean_time_s`` low-pass is at
+    least ``drift_down_wind_ratio`` of the airspeed (the wind a drop descends in, not a
+    gust of it: gpdas, 15.7 m/s in a 7 m/s wind, latched it in a gust and flew it 680 m
+    off)."""
     p = ctx.params
     if p.drift_down_wind_ratio <= 0.0 or state.phase not in (
             'homing', 'energy_management', 'final_approach'):
         return False
     if state.drift_down:
         return True
+    mean = state.wind_mean_ne_mps or ctx.wind_ne_mps
     return (not ctx.wind_note and _gusty(state, p)
-            and math.hypot(*ctx.wind_ne_mps) >= p.drift_down_wind_ratio * p.airspeed_mps)
+            and math.hypot(*mean) >= p.drift_down_wind_ratio * p.airspeed_mps)
 
 
 def _gust_weight(tau_s: float, t_s: float) -> float:

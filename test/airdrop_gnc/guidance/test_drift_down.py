@@ -202,6 +202,28 @@ def test_it_engages_in_gusty_air_on_a_wind_near_the_airspeed(wind_ne, sigma, eng
     assert off.drift_down is False
 
 
+def test_a_gust_of_the_wind_near_the_airspeed_does_not_engage_it():
+    """A 4 m/s wind (0.5 of the airspeed, its 30-s low-pass) gusting to 7 m/s for 2 s:
+    the pattern goes on; the same 7 m/s held long enough for the low-pass engages it."""
+    state = dataclasses.replace(guidance_init(MISSION, PARAMS, 0.0), started=True,
+                                sink_var_m2ps2=1.4 ** 2, wind_mean_ne_mps=(0.0, 4.0))
+    t = 0.0
+    for wind_ne, steps in (((0.0, 4.0), 4), ((0.0, 7.0), 8)):
+        for _ in range(steps):
+            t += 0.25
+            state, _, _ = guidance_step(state, nav(t, 0.0, -1200.0, 1000.0, math.pi / 2,
+                                                   wind_ne),
+                                        wind_estimate(t, wind_ne), MISSION, PARAMS, t)
+    assert not state.drift_down, state.status
+    while t < 120.0 and not state.drift_down:
+        t += 0.25
+        state, _, _ = guidance_step(state, nav(t, 0.0, -1200.0, 1000.0, math.pi / 2,
+                                               (0.0, 7.0)),
+                                    wind_estimate(t, (0.0, 7.0)), MISSION, PARAMS, t)
+    # 4 -> 7 m/s through a 30-s first-order lag reaches 0.7 x 7.8 = 5.46 m/s after ~21 s
+    assert state.drift_down and 15.0 < t < 30.0, t
+
+
 def final_offset(params, north_m, wind_ne=(0.0, 7.0), height_m=50.0):
     """Heading demand's offset from into the wind [rad] in the drift-down final (50 m up:
     9 s to go), ``north_m`` north of the target's upwind line."""
