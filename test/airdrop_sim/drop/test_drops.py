@@ -141,8 +141,10 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
 @pytest.mark.slow
 def test_turbulent_snowflake_drifts_down_within_40_m_median():
     """snowflake in `turbulent` (7 m/s on a 7.8 m/s airspeed) holds station upwind and
-    drifts down: seeds 0-9 land 44, 35, 12, 36, 22, 94, 32, 15, 40, 74 m off (median
-    35 m; seeds 0-39: 34 m, p95 96 m).  Without the hold's downwind cap, the final's 20 m upwind
+    drifts down: seeds 0-9 land 43, 37, 14, 38, 27, 89, 32, 18, 42, 75 m off (median
+    38 m; seeds 0-39: 34 m, p95 91 m; with the filter's height on the GNSS's error: 44,
+    35, 12, 36, 22, 94, 32, 15, 40, 74 m, 34 m, 96 m).  Without the hold's downwind cap,
+    the final's 20 m upwind
     start and its wider cone in a lull: 48, 6, 11, 18, 56, 47, 64, 35, 31, 69 m (median
     41 m; seeds 0-39: 45 m, p95 140 m).  The racetrack before the drift-down: median
     105 m, 968 m on seed 10.  (Drops are chaotic: a numpy/scipy build that moves the
@@ -157,8 +159,10 @@ def test_turbulent_snowflake_drifts_down_within_40_m_median():
 
 
 @pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not yet accurate (seeds '
-                   '0-19 on numpy 2.4.6 / scipy 1.17.1 / numba 0.68.1: median 123 m; the '
-                   'figures that follow are of the build before): with the '
+                   '0-19 on numpy 2.4.6 / scipy 1.17.1 / numba 0.68.1: median 111 m, p95 '
+                   '276 m, 123 m before the filter held its height on the barometer and '
+                   'the drift-down engaged on the mean wind; the figures that follow are of '
+                   'the build before): with the '
                    'graph\'s transport delays and the defaults (racetrack, final-line crab '
                    'with its widening corridor and height reserve, wind-finding turn and '
                    'upwind pass in gusty air) seeds 0-19 missed 69, 106, 88, 29, 30, 20, 64, '
