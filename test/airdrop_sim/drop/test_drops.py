@@ -34,8 +34,8 @@ def drop(preset, scenario, seed=0):
 # Seed 0 with the defaults (energy management on the racetrack, the filter's height held
 # by the drop-zone-referenced barometer, the weave on gpdas's calm final) lands gpdas calm
 # 6.3 m (16.5 m with the height pulled onto the receiver's error), gpdas steady_wind
-# 8.7 m, snowflake calm 5.9 m, snowflake steady_wind 8.2 m; seeds 0-7 are in the README's
-# accuracy table.
+# 8.7 m, snowflake calm 6.2 m, snowflake steady_wind 2.1 m (8.2 m at half brakes); seeds
+# 0-7 are in the README's accuracy table.
 @pytest.mark.parametrize('preset, scenario', [
     ('gpdas', 'calm'), ('gpdas', 'steady_wind'), ('snowflake', 'calm'),
     ('snowflake', 'steady_wind')])
@@ -141,8 +141,9 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
 @pytest.mark.slow
 def test_turbulent_snowflake_drifts_down_within_40_m_median():
     """snowflake in `turbulent` (7 m/s on a 7.8 m/s airspeed) holds station upwind and
-    drifts down: seeds 0-9 land 43, 37, 14, 38, 27, 89, 32, 18, 42, 75 m off (median
-    38 m; seeds 0-39: 34 m, p95 91 m; with the filter's height on the GNSS's error: 44,
+    drifts down: at half brakes seeds 0-9 land 43, 37, 14, 38, 27, 89, 32, 18, 42, 75 m
+    off (median 38 m; seeds 0-39: 34 m, p95 91 m; seeds 0-19 at the drops' 0.8: median
+    34 m, p95 76 m, as at 0.5; with the filter's height on the GNSS's error: 44,
     35, 12, 36, 22, 94, 32, 15, 40, 74 m, 34 m, 96 m).  Without the hold's downwind cap,
     the final's 20 m upwind
     start and its wider cone in a lull: 48, 6, 11, 18, 56, 47, 64, 35, 31, 69 m (median

@@ -1,0 +1,32 @@
+"""What a drop's guidance is set up with depends on the canopy measured on the model."""
+from __future__ import annotations
+
+import pytest
+
+from airdrop_sim.drop.gnc_setup import SMALL_CANOPY_BRAKE_SYM_MAX
+from airdrop_sim.drop.run import drop_setup
+from airdrop_sim.model.presets import load_params
+from airdrop_sim.scenario import load_scenario
+
+
+@pytest.fixture(scope='module')
+def guidance():
+    scenario = load_scenario('steady_wind')
+    return {name: drop_setup(load_params(name), scenario).guidance
+            for name in ('snowflake', 'gpdas')}
+
+
+def test_a_small_canopy_may_brake_deeper_on_its_final(guidance):
+    """snowflake (turn radius ~35 m) reaches its final in wind too high for half brakes;
+    gpdas (~230 m) keeps the guidance default."""
+    small, cargo = guidance['snowflake'], guidance['gpdas']
+    assert small.turn_radius_m < 100.0 <= cargo.turn_radius_m
+    assert small.brake_sym_max == SMALL_CANOPY_BRAKE_SYM_MAX == 0.8
+    assert cargo.brake_sym_max == 0.5
+
+
+def test_the_calm_weave_is_the_cargo_canopys_and_the_close_crab_the_small_ones(guidance):
+    small, cargo = guidance['snowflake'], guidance['gpdas']
+    assert cargo.weave_final and cargo.weave_max_wind_mps == 2.0
+    assert not small.weave_final
+    assert small.crab_when_close and not cargo.crab_when_close
