@@ -15,11 +15,11 @@ from airdrop_gnc.navigation.ekf import NavParams
 from airdrop_gnc.navigation.wind import WindParams as WindEstimatorParams
 from airdrop_sim.drop.vehicle import VehicleFigures
 from airdrop_sim.environment import isa_density_kgpm3
+from airdrop_sim.environment.atmosphere import G0_MPS2
 from airdrop_sim.hardware.steering import SteeringParams
 from airdrop_sim.scenario import Scenario
 
 DELTA_A_MAX = 0.6        # asymmetric brake guidance may use, fraction of the stroke
-STANDARD_GRAVITY_MPS2 = 9.80665
 SMALL_CANOPY_BRAKE_SYM_MAX = 0.8   # symmetric brake a canopy of radius < 100 m may use
 MIN_BARO_BIAS_SIGMA_M = 0.1   # the filter's prior on a perfect barometer's bias [m]
 
@@ -123,7 +123,7 @@ def nav_params(scenario: Scenario) -> NavParams:
     height, holds the height near the ground: 3 m of GNSS height error is 12 m along a
     glide of 4)."""
     sensors, ground = scenario.sensors, scenario.drop_zone.ground_altitude_m
-    pa_per_m = isa_density_kgpm3(ground) * STANDARD_GRAVITY_MPS2
+    pa_per_m = isa_density_kgpm3(ground) * G0_MPS2
     baro = sensors.baro
     return NavParams(ground_altitude_msl_m=ground,
                      earth_field_ned_t=tuple(sensors.magnetometer.earth_field_ned_t),
