@@ -40,6 +40,9 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument('--workers', type=int, default=None,
                     help='processes flying drops at once (default: one per CPU)')
     ap.add_argument('--json', action='store_true')
+    ap.add_argument('--plot', metavar='PNG', default=None,
+                    help='also write the landing scatter and the floor to this PNG (an '
+                         'existing file is refused before any drop is flown)')
     return ap
 
 
@@ -49,8 +52,11 @@ def main(argv=None) -> int:
     def body():
         from airdrop_sim.drop.batch import fly_seeds
         from airdrop_sim.drop.stats import accuracy, floor_medians
+        from airdrop_sim.drop.batch_plot import refuse_existing, write_batch_plot
         params = load_params(args.preset)
         scenario = load_scenario(args.scenario)
+        if args.plot is not None:
+            refuse_existing(args.plot)
 
         def landed(d):        # progress on stderr as drops land (in landing order)
             print(f'seed {d["seed"]:3d}: miss {d["miss_m"]:6.1f} m, nav horizontal rms '
@@ -66,6 +72,12 @@ def main(argv=None) -> int:
                'navigation_mean': nav_mean, 'wall_s_per_drop': wall,
                'floor_median_m': [{'horizon_s': h, 'median_m': m} for h, m in floor.items()],
                'drops': drops}
+        if args.plot is not None:
+            target_enu = (scenario.target_ne_m[1], scenario.target_ne_m[0])
+            png = write_batch_plot(out, target_enu, args.plot,
+                                   wind_from_deg=scenario.wind.from_deg,
+                                   wind_speed_mps=scenario.wind.speed_mps)
+            print(f'plot: {png}', file=sys.stderr)
         if args.json:
             print_json(out)
         else:
