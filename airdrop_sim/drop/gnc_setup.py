@@ -20,7 +20,8 @@ from airdrop_sim.hardware.steering import SteeringParams
 from airdrop_sim.scenario import Scenario
 
 DELTA_A_MAX = 0.6        # asymmetric brake guidance may use, fraction of the stroke
-SMALL_CANOPY_BRAKE_SYM_MAX = 0.8   # symmetric brake a canopy of radius < 100 m may use
+SMALL_CANOPY_RADIUS_M = 100.0      # planned turn radius under which a canopy is 'small'
+SMALL_CANOPY_BRAKE_SYM_MAX = 0.8   # symmetric brake a small canopy may use
 MIN_BARO_BIAS_SIGMA_M = 0.1   # the filter's prior on a perfect barometer's bias [m]
 
 
@@ -76,17 +77,17 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         # there, the crab to the end, its last stretch what the largest offset takes to
         # turn back (snowflake calm seeds 0-7: median 7 m instead of 20 m; on gpdas,
         # whose S-turns end 900 m out, it made them worse: 18 m worst instead of 11 m)
-        crab_when_close=radius < 100.0,
+        crab_when_close=radius < SMALL_CANOPY_RADIUS_M,
         # on a cargo canopy's final line in calm air, the little height the brake cannot
         # burn (the barometer's few metres are four times that along the glide) is burnt
         # on a detour off the line: gpdas calm seeds 0-7, median 2.5 m, worst 12 m instead
         # of 5 m, 34 m; in a steady 5 m/s its way back came short (median 11 m, not 8 m)
-        weave_final=radius >= 100.0, weave_max_wind_mps=2.0,
+        weave_final=radius >= SMALL_CANOPY_RADIUS_M, weave_max_wind_mps=2.0,
         # a small canopy reaches its final line in wind too high for half brakes (snowflake
         # steady_wind seed 3: 30 m up over the flare point); it may brake to 0.8 (seeds
         # 0-7: median 4.5 m, worst 6.3 m instead of 10.8 m, 13.1 m; calm and turbulent
         # unchanged within a metre of median); gpdas, not measured so, keeps 0.5
-        brake_sym_max=SMALL_CANOPY_BRAKE_SYM_MAX if radius < 100.0 else 0.5,
+        brake_sym_max=SMALL_CANOPY_BRAKE_SYM_MAX if radius < SMALL_CANOPY_RADIUS_M else 0.5,
         # gusty air with a wind of 0.7 of the airspeed or more (snowflake in the turbulent
         # scenario: 7 m/s on 7.8 m/s): no pattern and no final leg into it; hold station
         # upwind, then the last 15 s into the wind; the hold never runs downwind faster
