@@ -35,3 +35,34 @@ def pytest_collection_modifyitems(config, items):
         group = xdist_group_of(Path(str(item.fspath)))
         if group is not None:
             item.add_marker(pytest.mark.xdist_group(group))
+
+
+def pinned_numerics(path: Path = HERE.parent / 'constraints.txt') -> dict[str, str]:
+    """The ``name==version`` pins of ``constraints.txt`` (the build the figures are of)."""
+    pins = {}
+    for line in path.read_text().splitlines():
+        line = line.split('#', 1)[0].strip()
+        if line:
+            name, sep, version = line.partition('==')
+            if not sep or not name.strip() or not version.strip():
+                raise ValueError(f'{path.name}: not a name==version pin: {line!r}')
+            pins[name.strip().lower()] = version.strip()
+    return pins
+
+
+def pytest_report_header(config):
+    from importlib.metadata import PackageNotFoundError, version
+    parts, off = [], []
+    for name, pinned in pinned_numerics().items():
+        try:
+            have = version(name)
+        except PackageNotFoundError:
+            have = 'missing'
+        parts.append(f'{name} {have}')
+        if have != pinned:
+            off.append(f'{name} {have} (pinned {pinned})')
+    header = ['numerics: ' + ', '.join(parts)]
+    if off:
+        header.append('  not the pinned build: drops land near, not exactly on, the '
+                      'quoted figures: ' + ', '.join(off))
+    return header

@@ -1,7 +1,10 @@
-"""The suite's split over xdist workers (test/conftest.py): DDS tests share one worker."""
+"""The suite's setup (test/conftest.py): DDS tests share one xdist worker, and
+constraints.txt pins the numerics build the quoted figures are of."""
 
 import importlib.util
 import re
+
+import pytest
 from pathlib import Path
 
 HERE = Path(__file__).parent
@@ -35,3 +38,18 @@ def test_every_test_that_starts_dds_runs_in_the_dds_group():
     assert offenders == []
     # and the pattern does find the DDS tests themselves
     assert starts_dds.search((HERE / 'airdrop_gnc' / 'nodes' / 'test_graph_bag.py').read_text())
+
+
+def test_the_pins_name_the_numerics_and_parse(tmp_path):
+    pinned = _conftest().pinned_numerics
+    assert {'numpy', 'scipy', 'numba', 'llvmlite'} <= set(pinned())
+    bad = tmp_path / 'constraints.txt'
+    bad.write_text('numpy>=2\n')
+    with pytest.raises(ValueError, match='numpy>=2'):
+        pinned(bad)
+
+
+def test_the_venv_installs_with_the_pins():
+    venv = (HERE.parent / 'tools' / '_venv.sh').read_text()
+    assert '-r requirements.txt -c constraints.txt' in venv
+    assert 'constraints.txt' in venv.split('WANT=', 1)[1].splitlines()[0]

@@ -24,12 +24,13 @@ if [ ! -x "$VENV/bin/python" ]; then
     fi
 fi
 
-# Reinstall when requirements.txt or setup.py changed since the last install.
+# Reinstall when requirements.txt, constraints.txt (the pinned numerics build) or
+# setup.py changed since the last install.
 STAMP="$VENV/.airdrop_requirements.sha256"
-WANT="$(cat requirements.txt setup.py | sha256sum | cut -d' ' -f1)"
+WANT="$(cat requirements.txt constraints.txt setup.py | sha256sum | cut -d' ' -f1)"
 if [ "$(cat "$STAMP" 2>/dev/null || true)" != "$WANT" ]; then
     echo "installing requirements into $VENV" >&2
-    "$VENV/bin/python" -m pip install -q -r requirements.txt
+    "$VENV/bin/python" -m pip install -q -r requirements.txt -c constraints.txt
     # Editable install: console scripts on PATH, package data from the tree.
     "$VENV/bin/python" -m pip install -q -e . --no-deps
     echo "$WANT" > "$STAMP"

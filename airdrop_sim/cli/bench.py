@@ -29,6 +29,10 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument('--graph', action='store_true',
                     help='also time the node graph: lockstep speed, real-time jitter at a '
                          '1 kHz step, DDS hop latency (starts processes, ~2 minutes)')
+    ap.add_argument('--drop', metavar='SCENARIO',
+                    help='also fly one closed-loop drop of SCENARIO (name or YAML) with '
+                         'the preset in one process and time it stage by stage')
+    ap.add_argument('--seed', type=int, default=0, help='seed of the --drop drop')
     return ap
 
 
@@ -76,6 +80,10 @@ def measure(preset: str, duration_s: float, progress=None) -> dict:
     }
 
 
+def _drop_progress(t_s: float, height_m: float) -> None:
+    print(f'  drop: t {t_s:.0f} s, height {height_m:.0f} m', file=sys.stderr)
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
 
@@ -84,6 +92,15 @@ def main(argv=None) -> int:
             if int(t) % 100 == 0:
                 print(f'  simulated {t:.0f} s', file=sys.stderr)
         result = measure(args.preset, args.duration_s, None if args.json else progress)
+        if args.drop:
+            from airdrop_sim.drop.bench import time_drop
+            from airdrop_sim.scenario import load_scenario
+            scenario = load_scenario(args.drop)
+            drop = time_drop(load_params(args.preset), scenario, args.seed,
+                             None if args.json else _drop_progress)
+            result.update({f'drop_{k}': v for k, v in drop.items()
+                           if k not in ('preset', 'stage_s', 'stage_share')})
+            result.update({f'drop_share_{k}': v for k, v in drop['stage_share'].items()})
         if args.graph:
             from airdrop_gnc.nodes.graph_bench import measure_graph
             result.update(measure_graph(None if args.json else
