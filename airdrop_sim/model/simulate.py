@@ -19,7 +19,6 @@ from airdrop_sim.environment import isa_density_kgpm3
 from airdrop_sim.model import packed as pk
 from airdrop_sim.model import state as st
 from airdrop_sim.model.accelerate import NUMPY, best
-from airdrop_sim.model.kernel import quat_to_dcm
 from airdrop_sim.model.mass_properties import pack
 from airdrop_sim.model.params import ModelParams
 
@@ -56,8 +55,9 @@ class Plant:
             env = np.zeros(st.ENV_SIZE)
             env[st.ENV_DENSITY_AT] = rho
             return env
-        rc = quat_to_dcm(x[st.CANOPY_QUAT])
-        rb = quat_to_dcm(x[st.PAYLOAD_QUAT])
+        dcm = self.kernel.quat_to_dcm
+        rc = dcm(x[st.CANOPY_QUAT])
+        rb = dcm(x[st.PAYLOAD_QUAT])
         p = self.packed
         canopy_at = pos + rc @ p[pk.AERO_POINT_AT:pk.AERO_POINT_AT + 3]
         payload_at = pos + rb @ p[pk.PAYLOAD_CG_AT:pk.PAYLOAD_CG_AT + 3]

@@ -85,6 +85,7 @@ class DynamicsStage:
         self._xdot = np.empty(st.STATE_SIZE)
         self._aux = np.empty(pk.AUX_SIZE)
         self._env = None
+        self._env_of: tuple | None = None     # (state array, time) self._env is of
 
     @property
     def landed(self) -> bool:
@@ -92,14 +93,28 @@ class DynamicsStage:
 
     def brakes_from_lines(self, line_positions_m) -> np.ndarray:
         """Deflection fractions (left, right) in [0, 1] from true line pulls [m]."""
-        lines = np.asarray(line_positions_m, dtype=float)
-        if lines.shape != (2,) or not np.all(np.isfinite(lines)):
+        try:
+            left, right = (float(v) for v in line_positions_m)
+        except (TypeError, ValueError):
+            left = right = math.nan
+        if not (math.isfinite(left) and math.isfinite(right)):
             raise ValueError(f'line_positions_m must be two finite numbers (left, right) [m], '
                              f'got {line_positions_m!r}')
-        return np.clip(lines / self.stroke_m, 0.0, 1.0)
+        stroke = self.stroke_m
+        return np.array((min(max(left / stroke, 0.0), 1.0), min(max(right / stroke, 0.0), 1.0)))
+
+    def _env_at(self, t_s: float) -> np.ndarray:
+        """The environment of the current state at ``t_s``: the one the last sample
+        computed when it was of this very state and time (a step starts where the last
+        one was sampled), else a new one."""
+        if self._env_of is not None and self._env_of[0] is self.x and self._env_of[1] == t_s:
+            return self._env
+        self._env = self.plant.env(t_s, self.x, self.wind)
+        self._env_of = (self.x, t_s)
+        return self._env
 
     def _sample(self, t_s: float, readings: list) -> PayloadTruth:
-        self._env = self.plant.env(t_s, self.x, self.wind)
+        self._env_at(t_s)
         self.plant.kernel.rhs_into(self.x, self.brakes, self._env, self.plant.packed,
                                    self._xdot, self._aux)
         truth = payload_truth(self.plant.packed, t_s, self.x, self._xdot)
@@ -141,7 +156,7 @@ class DynamicsStage:
         readings: list[SensorReadings] = []
         truth = None
         for _ in range(self.steps):
-            env = self.plant.env(self.t_s, self.x, self.wind)
+            env = self._env_at(self.t_s)
             x_new = self.plant.kernel.rk4_step(self.x, self.brakes, env, p, dt)
             if not math.isfinite(x_new.sum()):
                 raise FloatingPointError(f'the dynamics diverged at t = {self.t_s:.2f} s')
