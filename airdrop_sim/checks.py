@@ -14,6 +14,8 @@ from numbers import Real
 
 def finite(owner: str, name: str, value: object, sep: str = ': ') -> float:
     """`value` as a float, or ValueError if it is not a finite real number (bool refused)."""
+    if type(value) is float and math.isfinite(value):     # the hot case, without the ABC check
+        return value
     if isinstance(value, bool) or not isinstance(value, Real):
         raise ValueError(f'{owner}{sep}{name} must be a real number, got {value!r}')
     x = float(value)
@@ -43,6 +45,8 @@ def time_step(owner: str, dt: object) -> float:
 
 def is_finite_number(value: object) -> bool:
     """True for a real, finite number (bool excluded)."""
+    if type(value) is float:
+        return math.isfinite(value)
     return (not isinstance(value, bool) and isinstance(value, Real)
             and math.isfinite(float(value)))
 

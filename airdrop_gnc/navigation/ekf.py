@@ -309,10 +309,12 @@ def _gate_threshold(probability: float, dof: int) -> float:
 
 def _finite_vector(value, size: int) -> np.ndarray | None:
     try:
-        arr = np.array(value, dtype=float).reshape(-1)
+        arr = np.array(value, dtype=float)
     except (TypeError, ValueError):
         return None
-    if arr.shape != (size,) or not np.all(np.isfinite(arr)):
+    if arr.ndim != 1:
+        arr = arr.reshape(-1)
+    if arr.shape != (size,) or not np.isfinite(arr).all():
         return None
     return arr
 
@@ -372,6 +374,21 @@ _EYE16 = np.eye(ERROR_SIZE)
 _TILT = slice(E_ATT.start, E_ATT.start + 2)
 
 
+_Q_CACHE_SIZE = 64      # distinct IMU intervals kept (the jitter of their last bits)
+
+
+def _process_noise_matrix(q_diag: np.ndarray, dt: float) -> np.ndarray:
+    """Discrete process noise over ``dt`` [s] (read-only)."""
+    Q = np.diag(q_diag * dt)
+    qa = q_diag[E_VEL.start]
+    # Velocity random walk integrated into position (white acceleration noise).
+    Q[E_POS, E_POS] += _EYE3 * (qa * dt ** 3 / 3.0)
+    Q[E_POS, E_VEL] += _EYE3 * (qa * dt ** 2 / 2.0)
+    Q[E_VEL, E_POS] += _EYE3 * (qa * dt ** 2 / 2.0)
+    Q.setflags(write=False)
+    return Q
+
+
 @dataclass(frozen=True, eq=False)
 class _Consts:
     """Per-parameter constants of the filter (computed once per NavParams)."""
@@ -385,6 +402,8 @@ class _Consts:
     mag_var: float
     h_baro: np.ndarray
     h_mag: np.ndarray
+    earth_field_norm_t: float
+    q_by_dt: dict = field(default_factory=dict)     # dt [s] -> _process_noise_matrix
 
 
 @lru_cache(maxsize=16)
@@ -416,6 +435,7 @@ def _consts(params: NavParams) -> _Consts:
         mag_var=params.mag_sigma_t ** 2 / mh2 + params.mag_heading_sigma_floor_rad ** 2,
         h_baro=h_baro,
         h_mag=h_mag,
+        earth_field_norm_t=float(np.linalg.norm(m)),
     )
 
 
@@ -466,12 +486,12 @@ class _Work:
 
     def _process_noise(self, dt: float) -> np.ndarray:
         if not abs(dt - self.q_dt) <= 1e-9 * dt:      # time stamps jitter in the last bits
-            Q = np.diag(self.c.q_diag * dt)
-            qa = self.c.q_diag[E_VEL.start]
-            # Velocity random walk integrated into position (white acceleration noise).
-            Q[E_POS, E_POS] += _EYE3 * (qa * dt ** 3 / 3.0)
-            Q[E_POS, E_VEL] += _EYE3 * (qa * dt ** 2 / 2.0)
-            Q[E_VEL, E_POS] += _EYE3 * (qa * dt ** 2 / 2.0)
+            Q = self.c.q_by_dt.get(dt)                 # built once per exact step length
+            if Q is None:
+                Q = _process_noise_matrix(self.c.q_diag, dt)
+                if len(self.c.q_by_dt) >= _Q_CACHE_SIZE:
+                    self.c.q_by_dt.clear()
+                self.c.q_by_dt[dt] = Q
             self.q_dt, self.q_mat = dt, Q
         return self.q_mat
 
@@ -735,7 +755,7 @@ def _check_mag(s, params: NavParams) -> _Meas | None:
     b = _finite_vector(getattr(s, 'field_frd_t', None), 3)
     if t is None or b is None:
         return None
-    ratio = float(np.linalg.norm(b)) / float(np.linalg.norm(params.earth_field_ned_t))
+    ratio = float(np.linalg.norm(b)) / _consts(params).earth_field_norm_t
     if abs(ratio - 1.0) > params.mag_norm_tolerance:
         return None
     return _Meas(t, _MAG, (b,))
@@ -836,7 +856,7 @@ def nav_estimate(state: NavState, params: NavParams) -> NavEstimate:
     x, P = state.current.x, state.current.P
     imu = state.history[-1].imu
     rates = (imu.gyro_frd_radps - x[X_GYRO_BIAS]) if imu is not None else np.zeros(3)
-    finite = bool(np.all(np.isfinite(x)) and np.all(np.isfinite(P)))
+    finite = bool(np.isfinite(x).all() and np.isfinite(P).all())
     sigma_h = math.sqrt(max(0.0, 0.5 * (P[0, 0] + P[1, 1]))) if finite else math.inf
     return NavEstimate(
         t_s=state.t_s,
@@ -949,7 +969,7 @@ def nav_step(state: NavState, samples: NavSamples | Sequence[Sequence],
 
     # Keep the checkpoints of the last `history_s` (plus the one just before).
     t_cut = t_latest - params.history_s
-    keep = max(0, bisect.bisect_left([n.t_s for n in nodes], t_cut) - 1)
+    keep = max(0, bisect.bisect_left(times, t_cut) - 1)      # times[j] is nodes[j].t_s
     new_state = NavState(t_s=t_latest, current=work.snapshot(), history=tuple(nodes[keep:]),
                          ingest_counts=tuple(ingest))
     return new_state, nav_estimate(new_state, params)

@@ -125,9 +125,10 @@ def digitise(values: np.ndarray, step: float, limit: float) -> np.ndarray:
 
     Clipping last keeps a saturated output exactly at the full-scale value.
     """
+    # rint and minimum(maximum()) are what round and clip do, without their dispatch
     if step > 0.0:
-        values = np.round(values / step) * step
-    return np.clip(values, -limit, limit)
+        values = np.rint(values / step) * step
+    return np.minimum(np.maximum(values, -limit), limit)
 
 
 def gauss_markov_step(x: np.ndarray, sigma: np.ndarray, time_constant_s: float,

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from airdrop_sim.model.kernel import quat_to_dcm
+from airdrop_sim.model.accelerate import best
 from airdrop_sim.model.kinematics import PayloadTruth
 from airdrop_sim.params_io import validate
 
@@ -110,7 +110,7 @@ def step(state: MagnetometerState, truth: PayloadTruth, params: MagnetometerPara
         keep = rng.random() >= params.dropout_probability
         schedule = mark_sampled(schedule, t_s, params.rate_hz)
         if keep:
-            body = quat_to_dcm(np.asarray(truth.quat_frd_to_ned, float)).T @ np.asarray(
+            body = best().quat_to_dcm(np.asarray(truth.quat_frd_to_ned, float)).T @ np.asarray(
                 params.earth_field_ned_t)
             measured = digitise(body + state.hard_iron_frd_t + params.noise_sigma_t * n,
                                 params.quantisation_t, params.range_t)
