@@ -70,8 +70,8 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         pattern_homing_need=True, wind_id_turn=True, pattern_upwind_pass=True,
         # the crab, too high even at its widest offset with time to spare, widens its
         # corridor (fewer reversals, each of which gains upwind), and it keeps half a
-        # gust sigma's random walk of height in hand (gpdas turbulent seeds 0-39:
-        # median miss 92 m instead of 106 m)
+        # gust sigma's random walk of height in hand (gpdas turbulent seeds 0-39, on the
+        # build before the pinned one: median miss 92 m instead of 106 m)
         crab_width_time_fraction=0.1, crab_reserve_sigmas=0.5,
         # a small canopy (S-turns end four radii, under 400 m, out) in calm air: too high
         # there, the crab to the end, its last stretch what the largest offset takes to

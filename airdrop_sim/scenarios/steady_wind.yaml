@@ -1,5 +1,5 @@
 # A steady 5 m/s westerly (from 270 deg), no shear; release
-# upwind (west) of the target so the small snowflake, 8.8 m/s airspeed, still reaches it.
+# upwind (west) of the target so the small snowflake, 7.8 m/s horizontal airspeed, still reaches it.
 name: steady_wind
 description: 5 m/s from the west, release 1200 m high 1 km upwind
 release:

@@ -1,7 +1,7 @@
 """Whole drops in one process: accuracy, wind estimation, ground commands, hardware limits.
 
 Runs the real chain (9-DoF dynamics, sensors, EKF, wind estimator, guidance, master
-controller, drive boxes and winches); each drop takes a few seconds.
+controller, drive boxes and winches); each drop takes 5-25 s.
 """
 
 import json
@@ -69,9 +69,11 @@ def test_wind_estimate_within_1_mps_after_the_first_full_turn():
 
 
 def test_same_seed_same_landing():
-    a = drop('snowflake', 'steady_wind', 1).summary          # flown by another test too
-    b = run_drop(load_params('snowflake'), load_scenario('steady_wind'), 1).summary
+    a = run_drop(load_params('snowflake'), load_scenario('short_hop'), 1).summary
+    b = run_drop(load_params('snowflake'), load_scenario('short_hop'), 1).summary
     assert a['landing_enu_m'] == b['landing_enu_m']
+    other = run_drop(load_params('snowflake'), load_scenario('short_hop'), 2).summary
+    assert other['landing_enu_m'] != a['landing_enu_m']      # the seed does reach the drop
 
 
 def _commands(kind_list):
@@ -86,7 +88,7 @@ def test_bad_ground_commands_are_refused_and_change_nothing():
         (35.0, GroundCommand('manual_turn', sent_s=35.0, seq=4, turn_rate_radps=5.0,
                              duration_s=5.0)),
     ])
-    result = run_drop(load_params('snowflake'), load_scenario('steady_wind'), 0,
+    result = run_drop(load_params('snowflake'), load_scenario('short_hop'), 0,
                       ground_commands=cmds)
     refused = [e for _, e in result.events if 'refused' in e]
     assert len(refused) == 4, refused
@@ -94,7 +96,7 @@ def test_bad_ground_commands_are_refused_and_change_nothing():
     assert any('target_ne_m' in e for e in refused)
     assert any('turn_rate' in e for e in refused)
     # guidance kept flying: the drop lands exactly where it lands without the commands
-    assert result.summary['landing_enu_m'] == drop('snowflake', 'steady_wind').summary[
+    assert result.summary['landing_enu_m'] == drop('snowflake', 'short_hop').summary[
         'landing_enu_m']
 
 
@@ -141,16 +143,10 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
 @pytest.mark.slow
 def test_turbulent_snowflake_drifts_down_within_40_m_median():
     """snowflake in `turbulent` (7 m/s on a 7.8 m/s airspeed) holds station upwind and
-    drifts down: at half brakes seeds 0-9 land 43, 37, 14, 38, 27, 89, 32, 18, 42, 75 m
-    off (median 38 m; seeds 0-39: 34 m, p95 91 m; seeds 0-19 at the drops' 0.8: median
-    34 m, p95 76 m, as at 0.5; with the filter's height on the GNSS's error: 44,
-    35, 12, 36, 22, 94, 32, 15, 40, 74 m, 34 m, 96 m).  Without the hold's downwind cap,
-    the final's 20 m upwind
-    start and its wider cone in a lull: 48, 6, 11, 18, 56, 47, 64, 35, 31, 69 m (median
-    41 m; seeds 0-39: 45 m, p95 140 m).  The racetrack before the drift-down: median
-    105 m, 968 m on seed 10.  (Drops are chaotic: a numpy/scipy build that moves the
-    trim's last digits moves single misses by tens of metres and a 40-seed median by as
-    much as 10 m; the build before gave 35 m for the guidance this one flies to 45 m.)"""
+    drifts down.  On the pinned build seeds 0-9 land 43, 37, 14, 38, 27, 89, 32, 18, 42,
+    75 m off (median 38 m; seeds 0-39: median 34 m, p95 91 m, worst 146 m).  The bound
+    is what this canopy reaches, not the issue's 25 m: see the README, "In turbulence"
+    (its last 15 s, into the wind, cannot be corrected along it)."""
     drops = fly_seeds(load_params('snowflake'), load_scenario('turbulent'), range(10))
     misses = [d['miss_m'] for d in drops]
     print('snowflake turbulent misses', [round(m, 1) for m in misses])
@@ -159,22 +155,15 @@ def test_turbulent_snowflake_drifts_down_within_40_m_median():
     assert max(misses) <= 150.0
 
 
-@pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not yet accurate (seeds '
-                   '0-19 on numpy 2.4.6 / scipy 1.17.1 / numba 0.68.1: median 111 m, p95 '
-                   '276 m, 123 m before the filter held its height on the barometer and '
-                   'the drift-down engaged on the mean wind; the figures that follow are of '
-                   'the build before): with the '
-                   'graph\'s transport delays and the defaults (racetrack, final-line crab '
-                   'with its widening corridor and height reserve, wind-finding turn and '
-                   'upwind pass in gusty air) seeds 0-19 missed 69, 106, 88, 29, 30, 20, 64, '
-                   '34, 65, 64, 66, 126, 61, 66, 225, 372, 295, 45, 168, 175 m (median 66 m, '
-                   'p95 298 m; seeds 0-39 median 92 m; without the corridor and reserve: '
-                   'median 92 m, p95 373 m; racetrack with the planned S-turns: median '
-                   '206 m; loiter and Dubins intercept: 278 m).  The final starts 500-1000 m '
-                   'out at 600-800 m and lasts 130-280 s: vertical gusts of sigma 1.5 m/s '
-                   'correlated over tens of seconds and horizontal ones of 2 m/s move its '
-                   'range by hundreds of metres either way (seed 15: 9 m/s of headwind and a '
-                   '2 m/s downdraft for a minute)')
+@pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not that accurate: on the '
+                   'pinned build seeds 0-19 miss 115, 177, 270, 27, 26, 130, 32, 173, 126, 82, '
+                   '80, 90, 108, 176, 55, 398, 225, 42, 170, 73 m (median 111 m, p95 276 m; '
+                   'seeds 0-39: median 101 m, p95 395 m).  The racetrack\'s final starts '
+                   '500-1000 m out at 600-800 m and lasts 130-280 s: vertical gusts of sigma '
+                   '1.5 m/s correlated over tens of seconds and horizontal ones of 2 m/s move '
+                   'its range by hundreds of metres either way, and its 37-s half turn cannot '
+                   'correct the last 10 s (the 10-s floor alone is 33 m).  README, "In '
+                   'turbulence"')
 @pytest.mark.slow
 def test_turbulent_batch_median_within_25_m():
     drops = fly_seeds(load_params('gpdas'), load_scenario('turbulent'), range(20))
