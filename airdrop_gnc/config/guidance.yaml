@@ -70,6 +70,7 @@ guidance:
       crab_reserve_time_s: 20.0
       crab_straight_s: 20.0
       drift_down_wind_ratio: 0.7
+      drift_down_min_gust_sigma_mps: 0.45
       drift_down_final_s: 15.0
       drift_down_final_cone_rad: 0.8
       drift_down_gust_time_s: 20.0

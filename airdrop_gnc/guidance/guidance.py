@@ -1361,10 +1361,11 @@ def _crab_reserve_m(state: GuidanceState, p: GuidanceParams, t_go_s: float) -> f
             * math.sqrt(2.0 * p.crab_reserve_time_s * t))
 
 
-def _gusty(state: GuidanceState, p: GuidanceParams) -> bool:
-    """Is the measured sigma of the vertical speed at least ``crab_min_gust_sigma_mps``?"""
-    return (state.sink_var_m2ps2 is not None
-            and math.sqrt(state.sink_var_m2ps2) >= p.crab_min_gust_sigma_mps)
+def _gusty(state: GuidanceState, p: GuidanceParams, min_sigma_mps: float | None = None) -> bool:
+    """Is the measured sigma of the vertical speed at least ``min_sigma_mps`` (default
+    ``crab_min_gust_sigma_mps``)?"""
+    gate = p.crab_min_gust_sigma_mps if min_sigma_mps is None else min_sigma_mps
+    return state.sink_var_m2ps2 is not None and math.sqrt(state.sink_var_m2ps2) >= gate
 
 
 def _crab(state: GuidanceState, ctx: _Ctx, line_heading: float, along: float, cross: float,
@@ -1452,7 +1453,9 @@ def _crab(state: GuidanceState, ctx: _Ctx, line_heading: float, along: float, cr
 
 def _drift_down_due(state: GuidanceState, ctx: _Ctx) -> bool:
     """Is (or stays) the drift-down approach flown?  Once engaged it is kept to the flare;
-    it engages in gusty air on a converged wind whose ``wind_mean_time_s`` low-pass is at
+    it engages in gusty air (``drift_down_min_gust_sigma_mps``, below the crab's gate:
+    light turbulence counts, smooth air does not, where the pattern lands nearer) on a
+    converged wind whose ``wind_mean_time_s`` low-pass is at
     least ``drift_down_wind_ratio`` of the airspeed (the wind a drop descends in, not a
     gust of it: gpdas, 15.7 m/s in a 7 m/s wind, latched it in a gust and flew it 680 m
     off)."""
@@ -1463,7 +1466,7 @@ def _drift_down_due(state: GuidanceState, ctx: _Ctx) -> bool:
     if state.drift_down:
         return True
     mean = state.wind_mean_ne_mps or ctx.wind_ne_mps
-    return (not ctx.wind_note and _gusty(state, p)
+    return (not ctx.wind_note and _gusty(state, p, p.drift_down_min_gust_sigma_mps)
             and math.hypot(*mean) >= p.drift_down_wind_ratio * p.airspeed_mps)
 
 

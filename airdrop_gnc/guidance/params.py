@@ -191,11 +191,16 @@ class GuidanceParams:
                           'line (the angle is limited to what the planned turn rate can '
                           'take back before them)')
     drift_down_wind_ratio: float = _f(
-        0.0, ge=0.0, le=2.0, doc='in gusty air (crab_min_gust_sigma_mps), once the wind '
-                                 'estimate is at least this fraction of the airspeed: the '
-                                 'drift-down approach (station held upwind, then the last '
-                                 'seconds into the wind, see drift_down) instead of the '
-                                 'pattern (0: off)')
+        0.0, ge=0.0, le=2.0, doc='in gusty air (drift_down_min_gust_sigma_mps), once the '
+                                 'wind estimate is at least this fraction of the airspeed: '
+                                 'the drift-down approach (station held upwind, then the '
+                                 'last seconds into the wind, see drift_down) instead of '
+                                 'the pattern (0: off)')
+    drift_down_min_gust_sigma_mps: float = _f(
+        0.45, ge=0.0, doc='drift-down: engaged while the measured sigma of the vertical '
+                          'speed about the adapted sink rate is at least this [m/s]: above '
+                          'smooth air (0.1-0.3), below light turbulence (sigma_w 0.77), '
+                          'whose measured sigma the crab\'s 0.7 splits')
     drift_down_final_s: float = _f(
         15.0, ge=0.0, doc='drift-down: its last seconds [s] are flown within '
                           'drift_down_final_cone_rad of into the wind')

@@ -187,6 +187,8 @@ def fly(params, wind_ne, sink_var, steps=8):
 
 @pytest.mark.parametrize('wind_ne, sigma, engaged', [
     ((0.0, 7.0), 1.4, True),      # 0.9 of the airspeed, gusty
+    ((0.0, 7.0), 0.6, True),      # light turbulence: under the crab's gate, over this one
+    ((0.0, 7.0), 0.3, False),     # the top of smooth air: the pattern
     ((0.0, 7.0), 0.1, False),     # smooth air: the pattern
     ((0.0, 4.0), 1.4, False),     # 0.5 of the airspeed: the pattern
 ])
