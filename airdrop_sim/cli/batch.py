@@ -81,8 +81,11 @@ def main(argv=None) -> int:
         if args.json:
             print_json(out)
         else:
+            ci = acc['median_ci95_m']
+            ci_text = ('' if ci is None else
+                       f' (95 % interval of the median {ci[0]:.1f}-{ci[1]:.1f} m)')
             print(f'{params.name} in {scenario.name}, {acc["drops"]} drops: median '
-                  f'{acc["median_m"]:.1f} m, p95 {acc["p95_m"]:.1f} m, worst '
+                  f'{acc["median_m"]:.1f} m{ci_text}, p95 {acc["p95_m"]:.1f} m, worst '
                   f'{acc["worst_m"]:.1f} m; nav horizontal rms '
                   f'{nav_mean["horizontal_rms_m"]:.2f} m, heading rms '
                   f'{nav_mean["heading_rms_deg"]:.2f} deg; {wall:.1f} s wall per drop')

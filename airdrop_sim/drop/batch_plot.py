@@ -72,8 +72,10 @@ def write_batch_plot(batch: dict, target_enu_m, path, wind_from_deg: float | Non
         ax.text(r * math.cos(math.pi / 4), r * math.sin(math.pi / 4), f'{r:g} m',
                 color='0.5', fontsize=7)
     med = acc['median_m']
+    ci = acc.get('median_ci95_m')
     ax.plot(med * np.cos(angles), med * np.sin(angles), 'r--', lw=1.0, zorder=2,
-            label=f'median {med:.1f} m')
+            label=f'median {med:.1f} m' + ('' if ci is None else
+                                           f' (95 %: {ci[0]:.0f}-{ci[1]:.0f} m)'))
     ax.plot(0.0, 0.0, 'k+', ms=12, zorder=4)
     reach = max(float(miss.max()), RINGS_M[0]) * 1.1
     if wind_from_deg is not None and wind_speed_mps > 0.0:
@@ -100,6 +102,9 @@ def write_batch_plot(batch: dict, target_enu_m, path, wind_from_deg: float | Non
         ax_floor.plot(h, m, 'o-', color='tab:orange',
                       label='floor: median miss if guidance\nstopped T s before touchdown')
         ax_floor.axhline(med, color='r', ls='--', lw=1.0, label=f'this batch: {med:.1f} m')
+        if ci is not None:
+            ax_floor.axhspan(ci[0], ci[1], color='r', alpha=0.08,
+                             label="95 % interval of the batch's median")
         ax_floor.set_xlabel('T [s]')
         ax_floor.set_ylabel('median miss [m]')
         ax_floor.set_ylim(bottom=0.0)

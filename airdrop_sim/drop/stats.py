@@ -31,12 +31,38 @@ def navigation_errors(record: dict) -> dict:
     }
 
 
+def median_interval(values, confidence: float = 0.95) -> tuple[float, float] | None:
+    """Distribution-free interval [x_(k), x_(n+1-k)] (order statistics, 1-based) that
+    holds the population median with at least ``confidence``: the largest k with
+    P(Binomial(n, 1/2) < k) <= (1 - confidence) / 2.  None when there are too few
+    values for any such interval (n < 6 at 95 %).  A 40-drop batch whose sorted misses
+    are m_1..m_40 gives [m_14, m_27]: the width is what a change of guidance must beat
+    before its median tells anything."""
+    x = np.sort(np.asarray(values, dtype=float))
+    if not 0.0 < confidence < 1.0:
+        raise ValueError(f'confidence must be in (0, 1), got {confidence!r}')
+    n = x.size
+    tail = (1.0 - confidence) / 2.0
+    cdf, k = 0.0, 0                       # cdf = P(B <= k - 1)
+    while k < n:
+        nxt = cdf + math.comb(n, k) * 0.5 ** n
+        if nxt > tail:
+            break
+        cdf, k = nxt, k + 1
+    if k == 0:
+        return None
+    return float(x[k - 1]), float(x[n - k])
+
+
 def accuracy(misses_m) -> dict:
-    """Median, 95th percentile, worst and CEP (50 % circle = median radial miss)."""
+    """Median (the CEP: 50 % circle), its distribution-free 95 % interval
+    (``median_interval``; None below six drops), 95th percentile, worst and mean."""
     m = np.asarray(misses_m, dtype=float)
     if m.size == 0 or not np.all(np.isfinite(m)):
         raise ValueError('accuracy needs at least one finite miss distance')
+    ci = median_interval(m)
     return {'drops': int(m.size), 'median_m': float(np.median(m)),
+            'median_ci95_m': None if ci is None else list(ci),
             'p95_m': float(np.percentile(m, 95)), 'worst_m': float(m.max()),
             'mean_m': float(m.mean())}
 

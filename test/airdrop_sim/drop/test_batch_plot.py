@@ -5,6 +5,7 @@ import pytest
 
 from airdrop_sim.cli import batch as batch_cli
 from airdrop_sim.drop.batch_plot import landing_offsets_enu_m, write_batch_plot
+from airdrop_sim.drop.stats import accuracy
 
 PNG = b'\x89PNG\r\n\x1a\n'
 
@@ -14,9 +15,7 @@ def _batch(landings):
              for k, p in enumerate(landings)]
     misses = [d['miss_m'] for d in drops]
     return {'preset': 'snowflake', 'scenario': 'turbulent',
-            'accuracy': {'drops': len(drops), 'median_m': float(np.median(misses)),
-                         'p95_m': float(np.percentile(misses, 95)),
-                         'worst_m': max(misses), 'mean_m': float(np.mean(misses))},
+            'accuracy': accuracy(misses),
             'floor_median_m': [{'horizon_s': 5.0, 'median_m': 12.0},
                                {'horizon_s': 10.0, 'median_m': 20.0}],
             'drops': drops}
@@ -47,6 +46,10 @@ def test_the_plot_is_written_once_and_never_overwritten(tmp_path):
     with pytest.raises(FileExistsError, match='refusing to overwrite'):
         write_batch_plot(batch, (0.0, 0.0), path)
     assert path.read_bytes() == data
+    # with an interval of the median (six drops or more)
+    many = _batch([(5.0 * k, -3.0 * k) for k in range(1, 9)])
+    assert many['accuracy']['median_ci95_m'] is not None
+    assert write_batch_plot(many, (0.0, 0.0), tmp_path / 'b8.png').read_bytes()[:8] == PNG
     # no floor and no wind still plot
     batch['floor_median_m'] = []
     assert write_batch_plot(batch, (0.0, 0.0), tmp_path / 'b2.png').read_bytes()[:8] == PNG

@@ -78,3 +78,4 @@ def test_the_batch_command_reports_the_floor(capsys):
     out = capsys.readouterr().out
     assert 'floor, median miss left if guidance stopped correcting' in out
     assert '3 s:' in out and '10 s:' in out
+    assert '95 % interval of the median' not in out       # one drop: no interval

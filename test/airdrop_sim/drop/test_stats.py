@@ -6,17 +6,44 @@ import numpy as np
 import pytest
 
 from airdrop_sim.cli.batch import seed_range
-from airdrop_sim.drop.stats import accuracy, navigation_errors
+from airdrop_sim.drop.stats import accuracy, median_interval, navigation_errors
 
 
 def test_accuracy_figures():
     a = accuracy([1.0, 2.0, 3.0, 4.0, 100.0])
-    assert a == {'drops': 5, 'median_m': 3.0, 'p95_m': pytest.approx(80.8), 'worst_m': 100.0,
-                 'mean_m': 22.0}
+    assert a == {'drops': 5, 'median_m': 3.0, 'median_ci95_m': None,
+                 'p95_m': pytest.approx(80.8), 'worst_m': 100.0, 'mean_m': 22.0}
+    assert accuracy(range(1, 41))['median_ci95_m'] == [14.0, 27.0]
     with pytest.raises(ValueError, match='finite'):
         accuracy([1.0, float('nan')])
     with pytest.raises(ValueError):
         accuracy([])
+
+
+@pytest.mark.parametrize('n, ranks', [(6, (1, 6)), (10, (2, 9)), (20, (6, 15)), (40, (14, 27)),
+                                      (100, (40, 61))])
+def test_the_median_interval_is_the_order_statistics_of_the_binomial_tables(n, ranks):
+    """Ranks (1-based) of the distribution-free 95 % interval of a median, as binomial
+    tables give them (n = 20: the 6th and 15th values, coverage 95.9 %)."""
+    rng = np.random.default_rng(n)
+    x = rng.permutation(np.arange(1.0, n + 1.0))        # value = rank, given unsorted
+    assert median_interval(x) == ranks
+
+
+def test_the_median_interval_holds_the_median_95_percent_of_the_time():
+    rng = np.random.default_rng(3)
+    held = 0
+    for _ in range(2000):
+        lo, hi = median_interval(rng.exponential(1.0, size=20))
+        held += lo <= math.log(2.0) <= hi                   # the exponential's median
+    assert 0.95 <= held / 2000 <= 0.985                     # exact coverage is 95.9 %
+
+
+def test_too_few_values_give_no_interval_and_a_bad_confidence_is_named():
+    assert median_interval([3.0, 1.0, 2.0, 5.0, 4.0]) is None
+    assert median_interval([1.0] * 5, confidence=0.9) == (1.0, 1.0)
+    with pytest.raises(ValueError, match='confidence'):
+        median_interval([1.0, 2.0], confidence=1.0)
 
 
 def _record(n=50):
