@@ -43,6 +43,10 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument('--plot', metavar='PNG', default=None,
                     help='also write the landing scatter and the floor to this PNG (an '
                          'existing file is refused before any drop is flown)')
+    ap.add_argument('--against', metavar='BASE.json', default=None,
+                    help='compare seed by seed with an earlier airdrop-batch --json output '
+                         '(same scenario): the median change of the miss and its 95 %% '
+                         'interval, read before any drop is flown')
     return ap
 
 
@@ -57,6 +61,11 @@ def main(argv=None) -> int:
         scenario = load_scenario(args.scenario)
         if args.plot is not None:
             refuse_existing(args.plot)
+        baseline = None
+        if args.against is not None:
+            from airdrop_sim.drop.compare import check_comparable, load_batch
+            baseline = load_batch(args.against)
+            check_comparable(baseline, scenario.name, args.seeds)
 
         def landed(d):        # progress on stderr as drops land (in landing order)
             print(f'seed {d["seed"]:3d}: miss {d["miss_m"]:6.1f} m, nav horizontal rms '
@@ -72,6 +81,9 @@ def main(argv=None) -> int:
                'navigation_mean': nav_mean, 'wall_s_per_drop': wall,
                'floor_median_m': [{'horizon_s': h, 'median_m': m} for h, m in floor.items()],
                'drops': drops}
+        if baseline is not None:
+            from airdrop_sim.drop.compare import compare_batches
+            out['against'] = dict(compare_batches(out, baseline), baseline=str(args.against))
         if args.plot is not None:
             target_enu = (scenario.target_ne_m[1], scenario.target_ne_m[0])
             png = write_batch_plot(out, target_enu, args.plot,
@@ -91,6 +103,9 @@ def main(argv=None) -> int:
                   f'{nav_mean["heading_rms_deg"]:.2f} deg; {wall:.1f} s wall per drop')
             print('floor, median miss left if guidance stopped correcting T s before '
                   'touchdown: ' + ', '.join(f'{h:g} s: {m:.1f} m' for h, m in floor.items()))
+            if baseline is not None:
+                from airdrop_sim.drop.compare import describe
+                print(describe(out['against']))
     return run(body)
 
 
