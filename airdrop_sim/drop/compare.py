@@ -20,7 +20,8 @@ import numpy as np
 
 from airdrop_sim.drop.stats import median_interval
 
-__all__ = ['SAME_WITHIN_M', 'check_comparable', 'compare_batches', 'describe', 'load_batch']
+__all__ = ['SAME_WITHIN_M', 'check_comparable', 'compare_batches', 'describe', 'load_batch',
+           'sign_test_p']
 
 SAME_WITHIN_M = 1.0      # a seed whose miss moved less than this counts as unchanged
 
@@ -57,6 +58,17 @@ def load_batch(path) -> dict:
     return batch
 
 
+def sign_test_p(better: int, moved: int) -> float:
+    """Two-sided sign-test p-value: the chance that ``moved`` seeds, each as likely to
+    get better as worse, split at least as unevenly as ``better`` against the rest
+    (1.0 when nothing moved)."""
+    if moved == 0:
+        return 1.0
+    k = min(better, moved - better)
+    tail = sum(math.comb(moved, j) for j in range(k + 1)) * 0.5 ** moved
+    return min(1.0, 2.0 * tail)
+
+
 def check_comparable(baseline: dict, scenario_name: str, seeds) -> None:
     """Before flying: ValueError unless ``baseline`` flew ``scenario_name`` and shares at
     least one of ``seeds``."""
@@ -73,7 +85,9 @@ def compare_batches(batch: dict, baseline: dict) -> dict:
     Returns ``seeds`` (paired), ``median_change_m`` (median over seeds of this miss
     less the baseline's: negative is better) and ``median_change_ci95_m`` (its
     order-statistic interval, None under six seeds), ``better``, ``worse`` and
-    ``same`` (seeds whose miss moved by ``SAME_WITHIN_M`` or less), ``correlation``
+    ``same`` (seeds whose miss moved by ``SAME_WITHIN_M`` or less), ``sign_test_p``
+    (``sign_test_p`` of the seeds that moved: a change that leaves most seeds alone
+    shows there, not in the median), ``correlation``
     of the paired misses (None if either is constant), and both batches' medians on
     those seeds.  ValueError if the scenarios differ or no seed is shared."""
     check_comparable(baseline, batch['scenario'], [d['seed'] for d in batch['drops']])
@@ -83,21 +97,25 @@ def compare_batches(batch: dict, baseline: dict) -> dict:
     this, ref = (np.array(v) for v in zip(*pairs))
     change = this - ref
     ci = median_interval(change)
+    moved = int(np.sum(np.abs(change) > SAME_WITHIN_M))
+    better = int(np.sum(change < -SAME_WITHIN_M))
     corr = None
     if len(pairs) > 1 and np.std(this) > 0.0 and np.std(ref) > 0.0:
         corr = float(np.corrcoef(this, ref)[0, 1])
     return {'seeds': len(pairs),
             'median_change_m': float(np.median(change)),
             'median_change_ci95_m': None if ci is None else list(ci),
-            'better': int(np.sum(change < -SAME_WITHIN_M)),
-            'worse': int(np.sum(change > SAME_WITHIN_M)),
-            'same': int(np.sum(np.abs(change) <= SAME_WITHIN_M)),
+            'better': better,
+            'worse': moved - better,
+            'same': len(pairs) - moved,
+            'sign_test_p': sign_test_p(better, moved),
             'correlation': corr,
             'median_m': float(np.median(this)), 'baseline_median_m': float(np.median(ref))}
 
 
 def describe(cmp: dict) -> str:
-    """One line for a person: the median change, its interval and the verdict."""
+    """One line for a person: the median change and its interval, then the sign test of
+    the seeds that moved, each with its verdict."""
     ci = cmp['median_change_ci95_m']
     if ci is None:
         verdict = 'too few seeds for an interval'
@@ -108,8 +126,13 @@ def describe(cmp: dict) -> str:
     else:
         verdict = 'not told apart from chance'
     span = '' if ci is None else f' (95 % interval {ci[0]:+.1f} to {ci[1]:+.1f} m)'
+    moved = cmp['better'] + cmp['worse']
+    p = cmp['sign_test_p']
+    sign = (f'of the {moved} seeds that moved more than {SAME_WITHIN_M:g} m, '
+            f'{cmp["better"]} went better and {cmp["worse"]} worse: sign test p '
+            + (f'= {p:.3f}' if p >= 0.001 else '< 0.001')
+            + (', beyond chance' if p < 0.05 else ', not beyond chance'))
     corr = '' if cmp['correlation'] is None else f', correlation {cmp["correlation"]:.2f}'
     return (f'against the baseline on {cmp["seeds"]} seeds: median change '
-            f'{cmp["median_change_m"]:+.1f} m{span}: {verdict}; {cmp["better"]} better, '
-            f'{cmp["worse"]} worse, {cmp["same"]} within {SAME_WITHIN_M:g} m; median '
+            f'{cmp["median_change_m"]:+.1f} m{span}: {verdict}; {sign}; median '
             f'{cmp["median_m"]:.1f} m against {cmp["baseline_median_m"]:.1f} m{corr}')

@@ -7,7 +7,7 @@ import pytest
 
 import airdrop_sim.drop.batch as batch_mod
 from airdrop_sim.cli import batch as batch_cli
-from airdrop_sim.drop.compare import compare_batches, describe, load_batch
+from airdrop_sim.drop.compare import compare_batches, describe, load_batch, sign_test_p
 
 
 def _batch(misses, scenario='turbulent', first_seed=0):
@@ -44,6 +44,23 @@ def test_only_shared_seeds_are_paired_and_few_give_no_interval():
     assert cmp['seeds'] == 2 and cmp['median_change_m'] == 14.0
     assert cmp['median_change_ci95_m'] is None
     assert 'too few seeds' in describe(cmp)
+
+
+def test_the_sign_test_counts_the_seeds_that_moved():
+    assert sign_test_p(0, 0) == 1.0
+    assert sign_test_p(17, 20) == pytest.approx(2 * (1 + 20 + 190 + 1140) / 2 ** 20)
+    assert sign_test_p(3, 20) == sign_test_p(17, 20)
+    assert sign_test_p(5, 10) == 1.0
+    # a change that leaves half the seeds alone and helps the rest: the median of the
+    # changes hardly moves, the sign test sees it
+    base = [10.0 + k for k in range(40)]
+    this = [m - (3.0 if k % 2 else 0.0) for k, m in enumerate(base)]
+    cmp = compare_batches(_batch(this), _batch(base))
+    assert (cmp['better'], cmp['worse'], cmp['same']) == (20, 0, 20)
+    assert cmp['sign_test_p'] < 1e-5
+    line = describe(cmp)
+    assert 'of the 20 seeds that moved more than 1 m, 20 went better and 0 worse' in line
+    assert 'sign test p < 0.001, beyond chance' in line
 
 
 def test_batches_of_other_scenarios_or_seeds_are_refused():
@@ -97,7 +114,9 @@ def test_the_batch_command_compares_with_a_baseline(tmp_path, monkeypatch, capsy
     assert batch_cli.main(['--scenario', 'short_hop', '--seeds', '0-9',
                            '--against', str(base)]) == 0
     assert ('against the baseline on 10 seeds: median change -2.0 m (95 % interval -2.0 '
-            'to -2.0 m): better beyond chance; 10 better') in capsys.readouterr().out
+            'to -2.0 m): better beyond chance; of the 10 seeds that moved more than 1 m, 10 '
+            'went better and 0 worse: sign test p = 0.002, beyond chance') \
+        in capsys.readouterr().out
     assert batch_cli.main(['--scenario', 'short_hop', '--seeds', '0-9', '--json',
                            '--against', str(base)]) == 0
     against = json.loads(capsys.readouterr().out)['against']
