@@ -92,11 +92,12 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         # scenario: 7 m/s on 7.8 m/s): no pattern and no final leg into it; hold station
         # upwind, then the last 15 s into the wind; the hold never runs downwind faster
         # than the wind near its station, the final starts 20 m further upwind (short is
-        # not made up) and may turn off the wind as far as a still-air landing's ground
-        # speed allows (snowflake turbulent seeds 0-39: median 34 m, p95 96 m instead
-        # of 45 m, 140 m)
+        # not made up) and may turn off the wind as far as keeps the ground speed within
+        # 1.25 airspeeds: far enough across a lull to drift back onto a target it was
+        # about to overfly upwind (snowflake turbulent seeds 0-39: of the 20 drops this
+        # moved, 17 landed nearer; median 27 m instead of 33 m with ratio 1)
         drift_down_wind_ratio=0.7, drift_down_max_offset_rad=math.pi / 2,
-        drift_down_final_bias_m=20.0, drift_down_final_ground_speed_ratio=1.0)
+        drift_down_final_bias_m=20.0, drift_down_final_ground_speed_ratio=1.25)
     guidance = dataclasses.replace(guidance, crab_calm_straight_s=round(
         guidance.s_turn_max_angle_rad / guidance.plan_turn_rate_radps, 1))
     turn = TurnControllerParams(turn_rate_per_delta_a_radps=vehicle.turn_rate_per_delta_a_radps,
