@@ -40,22 +40,12 @@ def test_the_batch_command_names_a_bad_worker_count(capsys):
     assert 'workers must be >= 1' in capsys.readouterr().err
 
 
-def test_the_batch_command_gives_the_interval_of_its_median(monkeypatch, capsys):
+def test_the_batch_command_gives_the_interval_of_its_median(fake_flying, capsys):
     """Ten drops (misses 1..10 m, faked: the statistics, not the flying, are under
     test) give the order-statistic interval [m_2, m_9] = 2-9 m (97.9 % >= 95 %)."""
     import json
 
-    import airdrop_sim.drop.batch as batch_mod
-
-    def fake(params, scenario, seeds, workers=None, on_drop=None):
-        drops = [{'seed': s, 'miss_m': float(s + 1), 'wall_s': 1.0,
-                  'navigation': {'horizontal_rms_m': 1.0, 'heading_rms_deg': 0.5},
-                  'uncorrected_miss': [{'horizon_s': 5.0, 'miss_ne_m': [0.0, 1.0]}]}
-                 for s in seeds]
-        for d in drops:
-            on_drop(d)
-        return drops
-    monkeypatch.setattr(batch_mod, 'fly_seeds', fake)
+    fake_flying(lambda seed: seed + 1)
     assert batch_cli.main(['--scenario', 'short_hop', '--seeds', '0-9']) == 0
     assert '95 % interval of the median 2.0-9.0 m' in capsys.readouterr().out
     assert batch_cli.main(['--scenario', 'short_hop', '--seeds', '0-9', '--json']) == 0

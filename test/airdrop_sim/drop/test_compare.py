@@ -92,25 +92,13 @@ def test_a_bad_baseline_file_is_named(tmp_path, text, match):
         load_batch(tmp_path / 'missing.json')
 
 
-def _fake_fly(offset_m):
-    def fly(params, scenario, seeds, workers=None, on_drop=None):
-        drops = [{'seed': s, 'miss_m': float(10 + s) + offset_m, 'wall_s': 1.0,
-                  'navigation': {'horizontal_rms_m': 1.0, 'heading_rms_deg': 0.5},
-                  'uncorrected_miss': [{'horizon_s': 5.0, 'miss_ne_m': [0.0, 1.0]}]}
-                 for s in seeds]
-        for d in drops:
-            on_drop(d)
-        return drops
-    return fly
-
-
-def test_the_batch_command_compares_with_a_baseline(tmp_path, monkeypatch, capsys):
+def test_the_batch_command_compares_with_a_baseline(tmp_path, fake_flying, capsys):
     """The flying is faked (the comparison is under test): every seed 2 m better."""
     base = tmp_path / 'base.json'
-    monkeypatch.setattr(batch_mod, 'fly_seeds', _fake_fly(0.0))
+    fake_flying(lambda seed: 10.0 + seed)
     assert batch_cli.main(['--scenario', 'short_hop', '--seeds', '0-9', '--json']) == 0
     base.write_text(capsys.readouterr().out)
-    monkeypatch.setattr(batch_mod, 'fly_seeds', _fake_fly(-2.0))
+    fake_flying(lambda seed: 8.0 + seed)
     assert batch_cli.main(['--scenario', 'short_hop', '--seeds', '0-9',
                            '--against', str(base)]) == 0
     assert ('against the baseline on 10 seeds: median change -2.0 m (95 % interval -2.0 '
