@@ -45,8 +45,9 @@ def build_parser() -> argparse.ArgumentParser:
                          'existing file is refused before any drop is flown)')
     ap.add_argument('--against', metavar='BASE.json', default=None,
                     help='compare seed by seed with an earlier airdrop-batch --json output '
-                         '(same scenario): the median change of the miss and its 95 %% '
-                         'interval, read before any drop is flown')
+                         '(same scenario): the median change of the miss, its 95 %% '
+                         'interval and a sign test of the seeds that moved; the file is '
+                         'read before any drop is flown')
     return ap
 
 

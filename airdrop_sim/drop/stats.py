@@ -45,7 +45,7 @@ def median_interval(values, confidence: float = 0.95) -> tuple[float, float] | N
     tail = (1.0 - confidence) / 2.0
     cdf, k = 0.0, 0                       # cdf = P(B <= k - 1)
     while k < n:
-        nxt = cdf + math.comb(n, k) * 0.5 ** n
+        nxt = cdf + math.comb(n, k) / 2 ** n      # exact ints: 0.5 ** n underflows
         if nxt > tail:
             break
         cdf, k = nxt, k + 1
