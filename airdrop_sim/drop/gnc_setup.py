@@ -22,6 +22,8 @@ from airdrop_sim.scenario import Scenario
 DELTA_A_MAX = 0.6        # asymmetric brake guidance may use, fraction of the stroke
 SMALL_CANOPY_RADIUS_M = 100.0      # planned turn radius under which a canopy is 'small'
 SMALL_CANOPY_BRAKE_SYM_MAX = 0.8   # symmetric brake a small canopy may use
+SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO = 0.4   # wind / airspeed from which it drifts down
+CARGO_DRIFT_DOWN_WIND_RATIO = 0.7          # the same for a cargo canopy
 MIN_BARO_BIAS_SIGMA_M = 0.1   # the filter's prior on a perfect barometer's bias [m]
 
 
@@ -95,8 +97,17 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         # not made up) and may turn off the wind as far as keeps the ground speed within
         # 1.25 airspeeds: far enough across a lull to drift back onto a target it was
         # about to overfly upwind (snowflake turbulent seeds 0-39: of the 20 drops this
-        # moved, 17 landed nearer; median 27 m instead of 33 m with ratio 1)
-        drift_down_wind_ratio=0.7, drift_down_max_offset_rad=math.pi / 2,
+        # moved, 17 landed nearer; median 27 m instead of 33 m with ratio 1).  A small
+        # canopy engages it from 0.4 of its airspeed: at 0.7 it flew the racetrack in a
+        # lighter wind aloft, whose downwind leg took it past the target before the mean
+        # wind reached 0.7, and a drift-down engaged downwind never gets back (snowflake
+        # turbulent seeds 0-119: of the 9 drops this moved, 7 landed nearer, 62-189 m off
+        # before, 17-150 m after, and 2 farther, 14 and 13 m before, 22 and 37 m after);
+        # gpdas, not measured so, keeps 0.7
+        drift_down_wind_ratio=(SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO
+                               if radius < SMALL_CANOPY_RADIUS_M
+                               else CARGO_DRIFT_DOWN_WIND_RATIO),
+        drift_down_max_offset_rad=math.pi / 2,
         drift_down_final_bias_m=20.0, drift_down_final_ground_speed_ratio=1.25)
     guidance = dataclasses.replace(guidance, crab_calm_straight_s=round(
         guidance.s_turn_max_angle_rad / guidance.plan_turn_rate_radps, 1))

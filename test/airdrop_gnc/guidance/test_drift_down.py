@@ -204,6 +204,14 @@ def test_it_engages_in_gusty_air_on_a_wind_near_the_airspeed(wind_ne, sigma, eng
     assert off.drift_down is False
 
 
+@pytest.mark.parametrize('wind_mps, engaged', [(4.0, True), (3.3, True), (3.0, False)])
+def test_a_lower_wind_ratio_engages_it_on_a_lighter_wind(wind_mps, engaged):
+    # ratio 0.4 of 7.8 m/s: from 3.12 m/s of (gusty) wind
+    state, _, _ = fly(dataclasses.replace(PARAMS, drift_down_wind_ratio=0.4),
+                      (0.0, wind_mps), 1.4 ** 2)
+    assert state.drift_down is engaged
+
+
 def test_a_gust_of_the_wind_near_the_airspeed_does_not_engage_it():
     """A 4 m/s wind (0.5 of the airspeed, its 30-s low-pass) gusting to 7 m/s for 2 s:
     the pattern goes on; the same 7 m/s held long enough for the low-pass engages it."""

@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import pytest
 
-from airdrop_sim.drop.gnc_setup import SMALL_CANOPY_BRAKE_SYM_MAX
+from airdrop_sim.drop.gnc_setup import (
+    CARGO_DRIFT_DOWN_WIND_RATIO, SMALL_CANOPY_BRAKE_SYM_MAX, SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO)
 from airdrop_sim.drop.run import drop_setup
 from airdrop_sim.model.presets import load_params
 from airdrop_sim.scenario import load_scenario
@@ -30,3 +31,12 @@ def test_the_calm_weave_is_the_cargo_canopys_and_the_close_crab_the_small_ones(g
     assert cargo.weave_final and cargo.weave_max_wind_mps == 2.0
     assert not small.weave_final
     assert small.crab_when_close and not cargo.crab_when_close
+
+
+def test_a_small_canopy_drifts_down_from_a_lighter_wind(guidance):
+    """snowflake engages the drift-down from 0.4 of its airspeed (at 0.7 its racetrack's
+    downwind leg, flown in the lighter wind aloft, took it past the target first); gpdas,
+    not measured so, from 0.7."""
+    small, cargo = guidance['snowflake'], guidance['gpdas']
+    assert small.drift_down_wind_ratio == SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO == 0.4
+    assert cargo.drift_down_wind_ratio == CARGO_DRIFT_DOWN_WIND_RATIO == 0.7
