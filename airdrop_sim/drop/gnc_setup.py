@@ -103,7 +103,8 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         # wind reached 0.7, and a drift-down engaged downwind never gets back (snowflake
         # turbulent seeds 0-119: of the 9 drops this moved, 7 landed nearer, 62-189 m off
         # before, 17-150 m after, and 2 farther, 14 and 13 m before, 22 and 37 m after);
-        # gpdas, not measured so, keeps 0.7
+        # gpdas keeps 0.7: at 0.4 its turbulent seeds 0-39 landed a median 289 m off,
+        # against 101 m on the racetrack
         drift_down_wind_ratio=(SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO
                                if radius < SMALL_CANOPY_RADIUS_M
                                else CARGO_DRIFT_DOWN_WIND_RATIO),

@@ -35,8 +35,8 @@ def test_the_calm_weave_is_the_cargo_canopys_and_the_close_crab_the_small_ones(g
 
 def test_a_small_canopy_drifts_down_from_a_lighter_wind(guidance):
     """snowflake engages the drift-down from 0.4 of its airspeed (at 0.7 its racetrack's
-    downwind leg, flown in the lighter wind aloft, took it past the target first); gpdas,
-    not measured so, from 0.7."""
+    downwind leg, flown in the lighter wind aloft, took it past the target first); gpdas
+    from 0.7 (at 0.4 it lands a median 289 m off in turbulence, 101 m at 0.7)."""
     small, cargo = guidance['snowflake'], guidance['gpdas']
     assert small.drift_down_wind_ratio == SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO == 0.4
     assert cargo.drift_down_wind_ratio == CARGO_DRIFT_DOWN_WIND_RATIO == 0.7
