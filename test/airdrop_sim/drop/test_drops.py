@@ -143,7 +143,7 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
 @pytest.mark.slow
 def test_turbulent_snowflake_drifts_down_within_40_m_median():
     """snowflake in `turbulent` (7 m/s on a 7.8 m/s airspeed) holds station upwind and
-    drifts down.  On the pinned build seeds 0-9 land 37, 11, 13, 36, 24, 74, 28, 17, 51,
+    drifts down.  On the pinned build seeds 0-9 land 37, 10, 15, 36, 24, 75, 28, 18, 52,
     72 m off (median 32 m; seeds 0-39: median 28 m, p95 81 m, worst 146 m).  The bound
     is what ten seeds of this canopy show, not the issue's 25 m over 20 or more: see the
     README, "In turbulence" (its last 15 s, into the wind, hardly correct along it)."""
