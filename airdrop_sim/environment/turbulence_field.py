@@ -48,7 +48,8 @@ from .dryden import (
 from .dryden_filters import (
     FormingFilter, lateral_filter, longitudinal_filter, stationary_cross_covariance)
 
-__all__ = ['TURBULENCE_HEIGHTS_M', 'TurbulenceField', 'make_turbulence_field']
+__all__ = ['TURBULENCE_HEIGHTS_M', 'TurbulenceField', 'forming_filters',
+           'interval_covariances', 'joint_state_covariance', 'make_turbulence_field']
 
 _N_HEIGHTS = 8
 TURBULENCE_HEIGHTS_M: tuple[float, ...] = tuple(
@@ -80,7 +81,7 @@ class TurbulenceField:
             time grid k * sample_period_s and the heights TURBULENCE_HEIGHTS_M.
         interval_cov: shape (n_heights - 1, 15): for each height interval j and
             component c (u, v, w), five covariances of the corners of an
-            interpolation cell (see `_interval_covariances`) that keep the
+            interpolation cell (see `interval_covariances`) that keep the
             interpolated variance exactly 1.
     """
 
@@ -172,10 +173,9 @@ class TurbulenceField:
         return unit * np.stack([sigma_uv, sigma_uv, np.full_like(h, sigma_w)], axis=1)
 
 
-def _component_records(filters: list[FormingFilter], rng: np.random.Generator,
-                       n_samples: int) -> tuple[np.ndarray, np.ndarray]:
-    """Unit-variance records (n_samples, n_heights) of one component, and the
-    joint stationary state covariance of all its filters (shared noise)."""
+def joint_state_covariance(filters: list[FormingFilter]) -> np.ndarray:
+    """Stationary covariance of the stacked states of ``filters`` (one per reference
+    height) driven by one shared noise sequence, shape (n_heights * order,) * 2."""
     order = filters[0].order
     m = len(filters)
     joint = np.zeros((m * order, m * order))
@@ -184,6 +184,27 @@ def _component_records(filters: list[FormingFilter], rng: np.random.Generator,
             block = stationary_cross_covariance(fi, filters[j])
             joint[i * order:(i + 1) * order, j * order:(j + 1) * order] = block
             joint[j * order:(j + 1) * order, i * order:(i + 1) * order] = block.T
+    return joint
+
+
+def forming_filters(params: DrydenTurbulence) -> tuple[list[FormingFilter], ...]:
+    """The u, v and w forming filters of every reference height, time scaled by
+    L / ``params.airspeed_mps`` and sampled at ``params.sample_period_s``."""
+    dt = params.sample_period_s
+    v = params.airspeed_mps
+    scales = [dryden_scales(params.level, h) for h in TURBULENCE_HEIGHTS_M]
+    return ([longitudinal_filter(dt * v / s.length_u_m) for s in scales],
+            [lateral_filter(dt * v / s.length_v_m) for s in scales],
+            [lateral_filter(dt * v / s.length_w_m) for s in scales])
+
+
+def _component_records(filters: list[FormingFilter], rng: np.random.Generator,
+                       n_samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """Unit-variance records (n_samples, n_heights) of one component, and the
+    joint stationary state covariance of all its filters (shared noise)."""
+    order = filters[0].order
+    m = len(filters)
+    joint = joint_state_covariance(filters)
     # Initial states from the joint stationary distribution: x0 = S z, S S^T = joint.
     evals, evecs = np.linalg.eigh(joint)
     root = evecs * np.sqrt(np.clip(evals, 0.0, None))
@@ -197,7 +218,7 @@ def _component_records(filters: list[FormingFilter], rng: np.random.Generator,
     return out, joint
 
 
-def _interval_covariances(filters: list[FormingFilter], joint: np.ndarray) -> np.ndarray:
+def interval_covariances(filters: list[FormingFilter], joint: np.ndarray) -> np.ndarray:
     """(n_heights - 1, 5) covariances of the four corners of each interpolation cell.
 
     Corners: A = (k, j), B = (k+1, j), C = (k, j+1), D = (k+1, j+1). Columns:
@@ -227,23 +248,14 @@ def make_turbulence_field(params: DrydenTurbulence, seed: int) -> TurbulenceFiel
     """
     if params.level == 'none':
         return None
-    dt = params.sample_period_s
-    v = params.airspeed_mps
-    n_samples = max(2, math.ceil(params.duration_s / dt - 1e-9) + 1)
-    scales = [dryden_scales(params.level, h) for h in TURBULENCE_HEIGHTS_M]
-    builders = (
-        (longitudinal_filter, [s.length_u_m for s in scales]),
-        (lateral_filter, [s.length_v_m for s in scales]),
-        (lateral_filter, [s.length_w_m for s in scales]),
-    )
+    n_samples = max(2, math.ceil(params.duration_s / params.sample_period_s - 1e-9) + 1)
     streams = np.random.SeedSequence(seed).spawn(3)
     records, covs = [], []
-    for (build, lengths_m), stream in zip(builders, streams):
-        filters = [build(dt * v / length) for length in lengths_m]
+    for filters, stream in zip(forming_filters(params), streams):
         rec, joint = _component_records(filters, np.random.Generator(np.random.PCG64(stream)),
                                         n_samples)
         records.append(rec)
-        covs.append(_interval_covariances(filters, joint))
+        covs.append(interval_covariances(filters, joint))
     unit = np.stack(records, axis=2)
     unit.setflags(write=False)
     interval_cov = np.concatenate(covs, axis=1)
