@@ -11,6 +11,7 @@ CONSOLE_SCRIPTS = [
     'airdrop-glide = airdrop_sim.cli.glide:main',
     'airdrop-sim = airdrop_sim.cli.sim:main',
     'airdrop-batch = airdrop_sim.cli.batch:main',
+    'airdrop-forecast-floor = airdrop_sim.cli.forecast_floor:main',
     'airdrop-graph = airdrop_gnc.cli.graph:main',
     'airdrop-analyze = airdrop_gnc.traces.cli:main',
     'airdrop-replay = airdrop_gnc.cli.replay:main',
