@@ -27,12 +27,9 @@ def seed_range(text: str) -> list[int]:
     return seeds
 
 
-def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(
-        prog='airdrop-batch',
-        description='Fly one preset and scenario for many seeds (turbulence and sensor '
-                    'noise) and report the landing accuracy (median, p95, worst) and '
-                    'navigation errors.')
+def add_seeded_drop_arguments(ap: argparse.ArgumentParser) -> None:
+    """--preset, --scenario, --seeds, --workers and --json: the options of every tool
+    that flies one preset and scenario over many seeds."""
     ap.add_argument('--preset', default=DEFAULT_PRESET)
     ap.add_argument('--scenario', default='turbulent')
     ap.add_argument('--seeds', type=seed_range, default=list(range(20)),
@@ -40,6 +37,15 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument('--workers', type=int, default=None,
                     help='processes flying drops at once (default: one per CPU)')
     ap.add_argument('--json', action='store_true')
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog='airdrop-batch',
+        description='Fly one preset and scenario for many seeds (turbulence and sensor '
+                    'noise) and report the landing accuracy (median, p95, worst) and '
+                    'navigation errors.')
+    add_seeded_drop_arguments(ap)
     ap.add_argument('--plot', metavar='PNG', default=None,
                     help='also write the landing scatter and the floor to this PNG (an '
                          'existing file is refused before any drop is flown)')

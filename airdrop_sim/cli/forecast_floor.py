@@ -9,9 +9,9 @@ import sys
 
 import numpy as np
 
-from airdrop_sim.cli.batch import seed_range
+from airdrop_sim.cli.batch import add_seeded_drop_arguments
 from airdrop_sim.cli.common import print_json, run
-from airdrop_sim.model.presets import DEFAULT_PRESET, load_params
+from airdrop_sim.model.presets import load_params
 from airdrop_sim.scenario import load_scenario
 
 
@@ -23,15 +23,9 @@ def build_parser() -> argparse.ArgumentParser:
                     'keep, for forecasts that know nothing of the turbulence, its value at '
                     'the payload, or the whole field (airdrop_sim/drop/forecast_floor.py), '
                     'beside the 5-s low-pass floor of airdrop-batch.')
-    ap.add_argument('--preset', default=DEFAULT_PRESET)
-    ap.add_argument('--scenario', default='turbulent')
-    ap.add_argument('--seeds', type=seed_range, default=list(range(20)),
-                    help='seeds, e.g. 0-19 (default) or 1,4,7')
+    add_seeded_drop_arguments(ap)
     ap.add_argument('--draws', type=int, default=400,
                     help='Monte Carlo draws per drop and horizon (>= 20; default 400)')
-    ap.add_argument('--workers', type=int, default=None,
-                    help='processes flying drops at once (default: one per CPU)')
-    ap.add_argument('--json', action='store_true')
     ap.add_argument('--plot', metavar='PNG', default=None,
                     help='also write the medians against T to this PNG (an existing file '
                          'is refused before any drop is flown)')

@@ -43,9 +43,17 @@ def test_along_wind_variance_matches_the_closed_form(knowledge, closed_form):
     assert np.var(miss[:, 0]) == pytest.approx(want, rel=0.08)
 
 
-def test_the_forecasts_take_back_what_they_know():
+def test_knowing_the_state_takes_back_what_the_closed_forms_say():
+    # the two closed forms differ by more than the tolerance above, so a swap of the
+    # knowledges would fail there; here the ratio itself is checked on the draws
+    def var(knowledge):
+        miss = forecast_residual_wind_axes_m(np.full(N_STEPS, H_NODE), TURB, knowledge,
+                                             n_draws=6000, rng=np.random.default_rng(2))
+        return np.var(miss[:, 0])
     sigma, tau = _u_scale()
-    assert _var_from_zero(sigma, tau, T_S) < 0.6 * _var_stationary(sigma, tau, T_S)
+    want = _var_from_zero(sigma, tau, T_S) / _var_stationary(sigma, tau, T_S)
+    assert want < 0.6
+    assert var('field_state') / var('nothing') == pytest.approx(want, rel=0.12)
 
 
 def _descent_miss(knowledge, **kw):
