@@ -49,10 +49,12 @@ def vehicle_figures(plant: Plant, altitude_m: float, delta_a_max: float = 0.6) -
     small, rise = _turn_response(plant, x0, 0.1)
     turn_max, _ = _turn_response(plant, x0, delta_a_max)
     slope = small / 0.1
-    return VehicleFigures(altitude_m, trim.airspeed_mps, trim.horizontal_speed_mps,
-                          trim.descent_speed_mps, trim.glide_ratio, slope, turn_max,
-                          braked.horizontal_speed_mps / trim.horizontal_speed_mps,
-                          braked.descent_speed_mps / trim.descent_speed_mps, rise)
+    # plain floats: the GNC parameters built from these are validated as Python types
+    return VehicleFigures(*(float(v) for v in (
+        altitude_m, trim.airspeed_mps, trim.horizontal_speed_mps, trim.descent_speed_mps,
+        trim.glide_ratio, slope, turn_max,
+        braked.horizontal_speed_mps / trim.horizontal_speed_mps,
+        braked.descent_speed_mps / trim.descent_speed_mps, rise)))
 
 
 def turn_radius_m(figures: VehicleFigures) -> float:
