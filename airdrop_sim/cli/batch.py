@@ -7,7 +7,7 @@ import sys
 
 import numpy as np
 
-from airdrop_sim.cli.common import print_json, run
+from airdrop_sim.cli.common import add_gnc_set_argument, gnc_config_with_sets, print_json, run
 from airdrop_sim.model.presets import DEFAULT_PRESET, load_params
 from airdrop_sim.scenario import load_scenario
 
@@ -46,6 +46,7 @@ def build_parser() -> argparse.ArgumentParser:
                     'noise) and report the landing accuracy (median, p95, worst) and '
                     'navigation errors.')
     add_seeded_drop_arguments(ap)
+    add_gnc_set_argument(ap)
     ap.add_argument('--plot', metavar='PNG', default=None,
                     help='also write the landing scatter and the floor to this PNG (an '
                          'existing file is refused before any drop is flown)')
@@ -66,6 +67,7 @@ def main(argv=None) -> int:
         from airdrop_sim.drop.batch_plot import refuse_existing, write_batch_plot
         params = load_params(args.preset)
         scenario = load_scenario(args.scenario)
+        config, assignments = gnc_config_with_sets(params, scenario, args.gnc_set)
         if args.plot is not None:
             refuse_existing(args.plot)
         baseline = None
@@ -78,13 +80,15 @@ def main(argv=None) -> int:
             print(f'seed {d["seed"]:3d}: miss {d["miss_m"]:6.1f} m, nav horizontal rms '
                   f'{d["navigation"]["horizontal_rms_m"]:.2f} m, wall {d["wall_s"]:.1f} s',
                   file=sys.stderr)
-        drops = fly_seeds(params, scenario, args.seeds, workers=args.workers, on_drop=landed)
+        drops = fly_seeds(params, scenario, args.seeds, workers=args.workers, on_drop=landed,
+                          config=config)
         acc = accuracy([d['miss_m'] for d in drops])
         nav_keys = drops[0]['navigation'].keys()
         nav_mean = {k: float(np.mean([d['navigation'][k] for d in drops])) for k in nav_keys}
         wall = float(np.mean([d['wall_s'] for d in drops]))
         floor = floor_medians(drops)
-        out = {'preset': params.name, 'scenario': scenario.name, 'accuracy': acc,
+        out = {'preset': params.name, 'scenario': scenario.name, 'gnc_set': assignments,
+               'accuracy': acc,
                'navigation_mean': nav_mean, 'wall_s_per_drop': wall,
                'floor_median_m': [{'horizon_s': h, 'median_m': m} for h, m in floor.items()],
                'drops': drops}
@@ -103,7 +107,8 @@ def main(argv=None) -> int:
             ci = acc['median_ci95_m']
             ci_text = ('' if ci is None else
                        f' (95 % interval of the median {ci[0]:.1f}-{ci[1]:.1f} m)')
-            print(f'{params.name} in {scenario.name}, {acc["drops"]} drops: median '
+            sets = ''.join(f', {k}={v}' for k, v in assignments.items())
+            print(f'{params.name} in {scenario.name}{sets}, {acc["drops"]} drops: median '
                   f'{acc["median_m"]:.1f} m{ci_text}, p95 {acc["p95_m"]:.1f} m, worst '
                   f'{acc["worst_m"]:.1f} m; nav horizontal rms '
                   f'{nav_mean["horizontal_rms_m"]:.2f} m, heading rms '

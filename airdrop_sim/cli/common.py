@@ -21,6 +21,25 @@ def float_list(text: str) -> list[float]:
     return values
 
 
+def add_gnc_set_argument(ap: argparse.ArgumentParser) -> None:
+    """--set PATH=VALUE (repeatable): a field of the drop's GNC configuration."""
+    ap.add_argument('--set', dest='gnc_set', action='append', default=[], metavar='PATH=VALUE',
+                    help='set a field of the GNC configuration, e.g. '
+                         'guidance.heading_gain_per_s=0.8 or master.turn.kp=0.5 (repeatable; '
+                         'validated like a preset; nothing derived from it is recomputed)')
+
+
+def gnc_config_with_sets(params, scenario, texts):
+    """(config, assignments): ``drop_setup``'s configuration with the ``--set`` texts
+    applied, or (None, {}) when there are none (each drop then sets itself up)."""
+    from airdrop_sim.drop.gnc_overrides import apply_overrides, parse_assignments
+    assignments = parse_assignments(texts)
+    if not assignments:
+        return None, {}
+    from airdrop_sim.drop.run import drop_setup
+    return apply_overrides(drop_setup(params, scenario), assignments), assignments
+
+
 def print_json(obj) -> None:
     json.dump(obj, sys.stdout, indent=2, allow_nan=False)
     sys.stdout.write('\n')

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from airdrop_sim.cli.common import print_json, run
+from airdrop_sim.cli.common import add_gnc_set_argument, gnc_config_with_sets, print_json, run
 from airdrop_sim.model.presets import DEFAULT_PRESET, load_params
 from airdrop_sim.scenario import load_scenario
 
@@ -24,6 +24,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument('--seed', type=int, default=0, help='seed of turbulence and sensor noise')
     ap.add_argument('--json', action='store_true', help='print the summary as JSON')
     ap.add_argument('--plot', metavar='FILE.png', help='plot the drop to this file')
+    add_gnc_set_argument(ap)
     return ap
 
 
@@ -36,16 +37,18 @@ def main(argv=None) -> int:
         from airdrop_sim.drop.run import run_drop
         params = load_params(args.preset)
         scenario = load_scenario(args.scenario)
+        config, assignments = gnc_config_with_sets(params, scenario, args.gnc_set)
 
         def progress(t, h):
             if not args.json:
                 print(f'  t = {t:6.1f} s, height {h:7.1f} m', file=sys.stderr)
-        result = run_drop(params, scenario, args.seed, progress=progress)
+        result = run_drop(params, scenario, args.seed, progress=progress, config=config)
         if args.json:
             print_json(result.summary)
         else:
             s = result.summary
-            print(f'{params.name} in {scenario.name}, seed {args.seed}')
+            sets = ''.join(f', {k}={v}' for k, v in assignments.items())
+            print(f'{params.name} in {scenario.name}, seed {args.seed}{sets}')
             print(f'  miss                 {s["miss_m"]:.1f} m at ENU {s["landing_enu_m"][0]:.1f}, '
                   f'{s["landing_enu_m"][1]:.1f} m')
             if s['final_heading_to_wind_deg'] is not None:

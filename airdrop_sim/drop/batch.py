@@ -12,6 +12,7 @@ import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Callable, Optional, Sequence
 
+from airdrop_sim.drop.gnc_setup import GncConfig
 from airdrop_sim.model.params import ModelParams
 from airdrop_sim.scenario import Scenario
 
@@ -23,11 +24,12 @@ def default_workers() -> int:
     return max(1, len(os.sched_getaffinity(0)))
 
 
-def _fly(params: ModelParams, scenario: Scenario, seed: int) -> dict:
+def _fly(params: ModelParams, scenario: Scenario, seed: int,
+         config: Optional[GncConfig] = None) -> dict:
     from airdrop_sim.drop.run import run_drop
     from airdrop_sim.drop.floor import uncorrected_miss_ne_m
     from airdrop_sim.drop.stats import navigation_errors
-    r = run_drop(params, scenario, seed)
+    r = run_drop(params, scenario, seed, config=config)
     floor = [{'horizon_s': h, 'miss_ne_m': list(ne)}
              for h, ne in uncorrected_miss_ne_m(r.record).items()]
     return {'seed': seed, **r.summary, 'navigation': navigation_errors(r.record),
@@ -36,7 +38,8 @@ def _fly(params: ModelParams, scenario: Scenario, seed: int) -> dict:
 
 def fly_seeds(params: ModelParams, scenario: Scenario, seeds: Sequence[int], *,
               workers: Optional[int] = None,
-              on_drop: Optional[Callable[[dict], None]] = None) -> list[dict]:
+              on_drop: Optional[Callable[[dict], None]] = None,
+              config: Optional[GncConfig] = None) -> list[dict]:
     """Fly ``scenario`` once per seed; one dict per drop in the order of ``seeds``: the
     ``airdrop-sim`` summary plus ``seed``, ``navigation`` (``navigation_errors``) and
     ``uncorrected_miss`` (``floor.uncorrected_miss_ne_m``: a list of ``horizon_s``,
@@ -44,6 +47,7 @@ def fly_seeds(params: ModelParams, scenario: Scenario, seeds: Sequence[int], *,
 
     ``workers``: processes (default ``default_workers()``; 1 flies here, in this
     process).  ``on_drop`` is called with each drop as it lands (in landing order).
+    ``config``: the GNC configuration every drop flies (default: ``drop_setup``'s).
     """
     seeds = list(seeds)
     if not seeds:
@@ -54,14 +58,15 @@ def fly_seeds(params: ModelParams, scenario: Scenario, seeds: Sequence[int], *,
     if n == 1 or len(seeds) == 1:
         drops = []
         for seed in seeds:
-            drops.append(_fly(params, scenario, seed))
+            drops.append(_fly(params, scenario, seed, config))
             if on_drop is not None:
                 on_drop(drops[-1])
         return drops
     drops: list = [None] * len(seeds)
     context = multiprocessing.get_context('spawn')
     with ProcessPoolExecutor(max_workers=min(n, len(seeds)), mp_context=context) as pool:
-        futures = {pool.submit(_fly, params, scenario, seed): i for i, seed in enumerate(seeds)}
+        futures = {pool.submit(_fly, params, scenario, seed, config): i
+                   for i, seed in enumerate(seeds)}
         for future in as_completed(futures):
             drops[futures[future]] = future.result()
             if on_drop is not None:

@@ -10,8 +10,11 @@ def fake_flying(monkeypatch):
     the batch statistics runs in milliseconds."""
     import airdrop_sim.drop.batch as batch_mod
 
-    def install(miss_of_seed):
-        def fly(params, scenario, seeds, workers=None, on_drop=None):
+    def install(miss_of_seed, seen=None):
+        """``seen``, a dict, receives the ``config`` the command hands the batch."""
+        def fly(params, scenario, seeds, workers=None, on_drop=None, config=None):
+            if seen is not None:
+                seen['config'] = config
             drops = [{'seed': s, 'miss_m': float(miss_of_seed(s)), 'wall_s': 1.0,
                       'navigation': {'horizontal_rms_m': 1.0, 'heading_rms_deg': 0.5},
                       'uncorrected_miss': [{'horizon_s': 5.0, 'miss_ne_m': [0.0, 1.0]}]}
