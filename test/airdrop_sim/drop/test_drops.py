@@ -32,10 +32,10 @@ def drop(preset, scenario, seed=0):
 
 
 # Seed 0 with the defaults (energy management on the racetrack, the filter's height held
-# by the drop-zone-referenced barometer, the weave on gpdas's calm final) lands gpdas calm
-# 6.3 m (16.5 m with the height pulled onto the receiver's error), gpdas steady_wind
-# 8.7 m, snowflake calm 6.2 m, snowflake steady_wind 2.1 m (8.2 m at half brakes); seeds
-# 0-7 are in the README's accuracy table.
+# by the drop-zone-referenced barometer, the weave on gpdas's calm final) lands, on the
+# pinned build, gpdas calm 12.2 m, gpdas steady_wind 2.9 m, snowflake calm 6.2 m,
+# snowflake steady_wind 2.1 m (8.2 m at half brakes); seeds 0-7 are in the README's
+# accuracy table (gpdas steady_wind seeds 1 and 7 land 19.2 and 15.4 m off).
 @pytest.mark.parametrize('preset, scenario', [
     ('gpdas', 'calm'), ('gpdas', 'steady_wind'), ('snowflake', 'calm'),
     ('snowflake', 'steady_wind')])
