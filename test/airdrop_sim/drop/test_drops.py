@@ -156,13 +156,13 @@ def test_turbulent_snowflake_drifts_down_within_40_m_median():
 
 
 @pytest.mark.xfail(strict=True, reason='turbulent gpdas drops are not that accurate: on the '
-                   'pinned build seeds 0-19 miss 115, 177, 270, 27, 26, 130, 32, 173, 126, 82, '
-                   '80, 90, 108, 176, 55, 398, 225, 42, 170, 73 m (median 111 m, p95 276 m; '
-                   'seeds 0-39: median 101 m, p95 395 m).  The racetrack\'s final starts '
+                   'pinned build seeds 0-19 miss 84, 182, 277, 27, 33, 142, 31, 172, 73, 82, '
+                   '71, 92, 163, 171, 40, 397, 245, 46, 170, 158 m (median 117 m, p95 283 m; '
+                   'seeds 0-39: median 109 m, p95 357 m).  The racetrack\'s final starts '
                    '500-1000 m out at 600-800 m and lasts 130-280 s: vertical gusts of sigma '
                    '1.5 m/s correlated over tens of seconds and horizontal ones of 2 m/s move '
                    'its range by hundreds of metres either way, and its 37-s half turn cannot '
-                   'correct the last 10 s (the 10-s floor alone is 33 m).  README, "In '
+                   'correct the last 10 s (the 10-s floor alone is 31 m).  README, "In '
                    'turbulence"')
 @pytest.mark.slow
 def test_turbulent_batch_median_within_25_m():
