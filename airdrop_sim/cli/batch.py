@@ -7,7 +7,8 @@ import sys
 
 import numpy as np
 
-from airdrop_sim.cli.common import add_gnc_set_argument, gnc_config_with_sets, print_json, run
+from airdrop_sim.cli.common import (add_gnc_set_argument, gnc_config_with_sets, print_json,
+                                    run, sets_suffix)
 from airdrop_sim.model.presets import DEFAULT_PRESET, load_params
 from airdrop_sim.scenario import load_scenario
 
@@ -107,7 +108,7 @@ def main(argv=None) -> int:
             ci = acc['median_ci95_m']
             ci_text = ('' if ci is None else
                        f' (95 % interval of the median {ci[0]:.1f}-{ci[1]:.1f} m)')
-            sets = ''.join(f', {k}={v}' for k, v in assignments.items())
+            sets = sets_suffix(assignments)
             print(f'{params.name} in {scenario.name}{sets}, {acc["drops"]} drops: median '
                   f'{acc["median_m"]:.1f} m{ci_text}, p95 {acc["p95_m"]:.1f} m, worst '
                   f'{acc["worst_m"]:.1f} m; nav horizontal rms '

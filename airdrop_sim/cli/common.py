@@ -40,6 +40,11 @@ def gnc_config_with_sets(params, scenario, texts):
     return apply_overrides(drop_setup(params, scenario), assignments), assignments
 
 
+def sets_suffix(assignments) -> str:
+    """', PATH=VALUE' per ``--set``, for a result's headline ('' when there are none)."""
+    return ''.join(f', {k}={v}' for k, v in assignments.items())
+
+
 def print_json(obj) -> None:
     json.dump(obj, sys.stdout, indent=2, allow_nan=False)
     sys.stdout.write('\n')

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from airdrop_sim.cli.common import add_gnc_set_argument, gnc_config_with_sets, print_json, run
+from airdrop_sim.cli.common import (add_gnc_set_argument, gnc_config_with_sets, print_json,
+                                    run, sets_suffix)
 from airdrop_sim.model.presets import DEFAULT_PRESET, load_params
 from airdrop_sim.scenario import load_scenario
 
@@ -47,7 +48,7 @@ def main(argv=None) -> int:
             print_json(result.summary)
         else:
             s = result.summary
-            sets = ''.join(f', {k}={v}' for k, v in assignments.items())
+            sets = sets_suffix(assignments)
             print(f'{params.name} in {scenario.name}, seed {args.seed}{sets}')
             print(f'  miss                 {s["miss_m"]:.1f} m at ENU {s["landing_enu_m"][0]:.1f}, '
                   f'{s["landing_enu_m"][1]:.1f} m')

@@ -10,11 +10,13 @@ from __future__ import annotations
 import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from typing import Callable, Optional, Sequence
+from typing import TYPE_CHECKING, Callable, Optional, Sequence
 
-from airdrop_sim.drop.gnc_setup import GncConfig
 from airdrop_sim.model.params import ModelParams
 from airdrop_sim.scenario import Scenario
+
+if TYPE_CHECKING:           # the GNC modules load in the worker that flies, not on import
+    from airdrop_sim.drop.gnc_setup import GncConfig
 
 __all__ = ['fly_seeds', 'default_workers']
 
