@@ -377,9 +377,11 @@ def guidance_step(state: GuidanceState, nav: NavEstimate | None, wind: WindEstim
         if not state.drift_down:
             wind = math.hypot(*ctx.wind_ne_mps)
             state = replace(state, drift_down=True, drift_side=0)
-            state, ch = _enter(state, 'final_approach', t_s,
+            # its hold is the energy management; its last seconds, the final approach
+            state, ch = _enter(state, 'energy_management', t_s,
                                f'wind {wind:.1f} m/s, {wind / params.airspeed_mps:.2f} of the '
-                               f'airspeed, gusty: drift-down approach onto the target')
+                               f'airspeed, gusty: drift-down approach onto the target, '
+                               f'holding station')
             changes.append(ch)
         state, cmd, more = _drift_down(state, ctx)
     else:
@@ -1479,10 +1481,13 @@ def _gust_weight(tau_s: float, t_s: float) -> float:
 
 def _drift_down(state: GuidanceState, ctx: _Ctx):
     """One step of the drift-down approach (``drift_down``): hold station where the last
-    ``drift_down_final_s`` into the wind start, then fly them; on the fast wind and sink
-    of the crab weighed against their means over the time left; brakes off (the most
-    airspeed into the wind)."""
+    ``drift_down_final_s`` into the wind start (phase ``energy_management``), then fly
+    them (``final_approach``, entered with the time to go, the height and the predicted
+    miss in its reason; an updraft that gives back more time returns to the hold); on
+    the fast wind and sink of the crab weighed against their means over the time left;
+    brakes off (the most airspeed into the wind)."""
     p = ctx.params
+    changes = []
     state, wind_fast, sink_fast = _crab_wind(state, ctx)
     mean = state.wind_mean_ne_mps or wind_fast
     # the mean sink: the vertical speed low-passed over drift_down_sink_time_s (the
@@ -1532,6 +1537,13 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
         psi_d, side = d.heading_rad, d.side
         what = (f'holding station {d.station_error_m:.0f} m off, '
                 f'{math.degrees(d.offset_rad):.0f} deg off into the wind')
+        if state.phase == 'final_approach':
+            # an updraft gave back more time than the final takes: hold again
+            state, ch = _enter(state, 'energy_management', ctx.t_s,
+                               f'drift-down: {t_go:.0f} s to go again, more than the '
+                               f'final\'s {p.drift_down_final_s:.0f} s: holding station, '
+                               f'{d.station_error_m:.0f} m off')
+            changes.append(ch)
     else:
         side = state.drift_side
         # the bias shrinks to nothing at touchdown: upwind in hand until the end
@@ -1543,10 +1555,16 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
         psi_d, miss = dd.final_heading_rad(ctx.pos_ne_m, aim_now, wind, va, t_go, upwind,
                                            cone)
         what = f'final into the wind, {miss:.0f} m predicted miss'
+        if state.phase == 'energy_management':
+            state, ch = _enter(state, 'final_approach', ctx.t_s,
+                               f'drift-down: {t_go:.1f} s to go at {ctx.height_m:.0f} m: '
+                               f'final into the wind, {miss:.0f} m predicted miss')
+            changes.append(ch)
     state = replace(state, drift_side=side,
                     status=ctx.status(f'drift-down, {t_go:.0f} s to go: {what}'))
     turn = _heading_turn(psi_d, ctx.heading_rad, p)
-    return state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max), ()
+    return (state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max),
+            tuple(changes))
 
 
 # --- weave: a detour off the final line burns the excess the brake cannot ---------------------

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 
 import numpy as np
 import pytest
@@ -196,7 +197,7 @@ def test_it_engages_in_gusty_air_on_a_wind_near_the_airspeed(wind_ne, sigma, eng
     state, cmd, changes = fly(PARAMS, wind_ne, sigma ** 2)
     assert state.drift_down is engaged
     if engaged:
-        assert state.phase == 'final_approach'
+        assert state.phase == 'energy_management'      # 1000 m up: the hold
         assert any('drift-down' in c.reason for c in changes)
         assert 'drift-down' in state.status
         assert cmd.heading_demand_rad is not None and cmd.brake_sym == 0.0
@@ -232,6 +233,33 @@ def test_a_gust_of_the_wind_near_the_airspeed_does_not_engage_it():
                                     wind_estimate(t, (0.0, 7.0)), MISSION, PARAMS, t)
     # 4 -> 7 m/s through a 30-s first-order lag reaches 0.7 x 7.8 = 5.46 m/s after ~21 s
     assert state.drift_down and 15.0 < t < 30.0, t
+
+
+def test_the_hold_is_the_energy_management_and_the_last_seconds_the_final():
+    """Descending through the final's 15 s the phase goes energy_management ->
+    final_approach, logged with the time to go, the height and the predicted miss; an
+    updraft that gives back more than 15 s returns it to the hold, logged too."""
+    state = dataclasses.replace(guidance_init(MISSION, PARAMS, 0.0), started=True,
+                                sink_var_m2ps2=1.4 ** 2)
+    changes, t = [], 0.0
+    # 300 m downwind of the target in 7 m/s; down through 78 m (15 s at 4.6 m/s above the
+    # 9-m flare), a 3-s updraft of 3 m/s at 70 m, then on down
+    for h, sink in [(300.0, 4.6)] * 8 + [(h, 4.6) for h in range(200, 70, -5)] \
+            + [(70.0, -3.0)] * 12 + [(h, 4.6) for h in range(70, 20, -4)]:
+        t += 0.25
+        state, cmd, ch = guidance_step(state, nav(t, 0.0, 300.0, h, UPWIND, (0.0, 7.0), sink),
+                                       wind_estimate(t, (0.0, 7.0)), MISSION, PARAMS, t)
+        changes.extend(ch)
+        assert cmd.phase == state.phase
+    phases = [c.phase for c in changes]
+    assert phases[:3] == ['energy_management', 'final_approach', 'energy_management'], phases
+    assert phases[-1] == 'final_approach'
+    to_final = [c for c in changes if c.phase == 'final_approach'][0]
+    assert re.search(r'drift-down: \d+\.\d s to go at \d+ m: final into the wind, '
+                     r'\d+ m predicted miss', to_final.reason), to_final.reason
+    back = changes[2]
+    assert 'to go again' in back.reason and 'holding station' in back.reason, back.reason
+    assert to_final.t_s < back.t_s < changes[3].t_s
 
 
 def final_offset(params, north_m, wind_ne=(0.0, 7.0), height_m=50.0):
