@@ -64,7 +64,7 @@ def main(argv=None) -> int:
 
     def body():
         from airdrop_sim.drop.batch import fly_seeds
-        from airdrop_sim.drop.stats import accuracy, floor_medians
+        from airdrop_sim.drop.stats import accuracy, final_approach_times, floor_medians
         from airdrop_sim.drop.batch_plot import refuse_existing, write_batch_plot
         params = load_params(args.preset)
         scenario = load_scenario(args.scenario)
@@ -88,10 +88,12 @@ def main(argv=None) -> int:
         nav_mean = {k: float(np.mean([d['navigation'][k] for d in drops])) for k in nav_keys}
         wall = float(np.mean([d['wall_s'] for d in drops]))
         floor = floor_medians(drops)
+        final = final_approach_times(drops)
         out = {'preset': params.name, 'scenario': scenario.name, 'gnc_set': assignments,
                'accuracy': acc,
                'navigation_mean': nav_mean, 'wall_s_per_drop': wall,
                'floor_median_m': [{'horizon_s': h, 'median_m': m} for h, m in floor.items()],
+               'final_approach_s': final,
                'drops': drops}
         if baseline is not None:
             from airdrop_sim.drop.compare import compare_batches
@@ -116,6 +118,10 @@ def main(argv=None) -> int:
                   f'{nav_mean["heading_rms_deg"]:.2f} deg; {wall:.1f} s wall per drop')
             print('floor, median miss left if guidance stopped correcting T s before '
                   'touchdown: ' + ', '.join(f'{h:g} s: {m:.1f} m' for h, m in floor.items()))
+            if final is not None:
+                print(f'final approach begun a median {final["median_s"]:.1f} s before '
+                      f'touchdown ({final["min_s"]:.1f}-{final["max_s"]:.1f} s, '
+                      f'{final["drops"]} of {len(drops)} drops)')
             if baseline is not None:
                 from airdrop_sim.drop.compare import describe
                 print(describe(out['against']))

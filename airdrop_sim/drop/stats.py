@@ -78,3 +78,18 @@ def floor_medians(drops) -> dict[float, float]:
                 math.hypot(*row['miss_ne_m']))
     n = len(drops)
     return {h: float(np.median(v)) for h, v in sorted(by_horizon.items()) if len(v) == n}
+
+
+def final_approach_times(drops) -> dict | None:
+    """How long before touchdown [s] each drop began its last ``final_approach`` (its
+    summary's ``phases`` and ``flight_time_s``): the median, the shortest and the longest,
+    over the drops that flew one (``drops``: how many).  None if none did."""
+    times = []
+    for d in drops:
+        starts = [p['start_s'] for p in d['phases'] if p['name'] == 'final_approach']
+        if starts:
+            times.append(float(d['flight_time_s']) - float(starts[-1]))
+    if not times:
+        return None
+    return {'drops': len(times), 'median_s': float(np.median(times)),
+            'min_s': float(min(times)), 'max_s': float(max(times))}

@@ -17,7 +17,10 @@ def fake_flying(monkeypatch):
                 seen['config'] = config
             drops = [{'seed': s, 'miss_m': float(miss_of_seed(s)), 'wall_s': 1.0,
                       'navigation': {'horizontal_rms_m': 1.0, 'heading_rms_deg': 0.5},
-                      'uncorrected_miss': [{'horizon_s': 5.0, 'miss_ne_m': [0.0, 1.0]}]}
+                      'uncorrected_miss': [{'horizon_s': 5.0, 'miss_ne_m': [0.0, 1.0]}],
+                      'flight_time_s': 100.0,
+                      'phases': [{'name': 'homing', 'start_s': 0.0},
+                                 {'name': 'final_approach', 'start_s': 100.0 - 10.0 - s}]}
                      for s in seeds]
             for d in drops:
                 on_drop(d)

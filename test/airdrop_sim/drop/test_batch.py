@@ -47,6 +47,12 @@ def test_the_batch_command_gives_the_interval_of_its_median(fake_flying, capsys)
 
     fake_flying(lambda seed: seed + 1)
     assert batch_cli.main(['--scenario', 'short_hop', '--seeds', '0-9']) == 0
-    assert '95 % interval of the median 2.0-9.0 m' in capsys.readouterr().out
+    text = capsys.readouterr().out
+    assert '95 % interval of the median 2.0-9.0 m' in text
+    assert 'final approach begun a median 14.5 s before touchdown (10.0-19.0 s, 10 of 10' in text
     assert batch_cli.main(['--scenario', 'short_hop', '--seeds', '0-9', '--json']) == 0
-    assert json.loads(capsys.readouterr().out)['accuracy']['median_ci95_m'] == [2.0, 9.0]
+    out = json.loads(capsys.readouterr().out)
+    assert out['accuracy']['median_ci95_m'] == [2.0, 9.0]
+    # the fake's seeds begin their final 10 + seed s before touchdown
+    assert out['final_approach_s'] == {'drops': 10, 'median_s': 14.5, 'min_s': 10.0,
+                                       'max_s': 19.0}

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from airdrop_sim.cli.batch import seed_range
-from airdrop_sim.drop.stats import accuracy, median_interval, navigation_errors
+from airdrop_sim.drop.stats import (accuracy, final_approach_times, median_interval,
+                                    navigation_errors)
 
 
 def test_accuracy_figures():
@@ -18,6 +19,25 @@ def test_accuracy_figures():
         accuracy([1.0, float('nan')])
     with pytest.raises(ValueError):
         accuracy([])
+
+
+def _drop(flight_s, *phases):
+    return {'flight_time_s': flight_s,
+            'phases': [{'name': n, 'start_s': t} for n, t in phases]}
+
+
+def test_final_approach_times_count_from_the_last_final_approach_to_touchdown():
+    drops = [_drop(300.0, ('homing', 0.0), ('energy_management', 15.0),
+                   ('final_approach', 280.0), ('flare', 298.0)),
+             # an updraft took it back to the hold: its last final counts
+             _drop(320.0, ('homing', 0.0), ('energy_management', 15.0),
+                   ('final_approach', 290.0), ('energy_management', 292.0),
+                   ('final_approach', 310.0), ('flare', 318.0)),
+             _drop(250.0, ('homing', 0.0), ('final_approach', 100.0)),
+             _drop(30.0, ('homing', 0.0))]          # never reached its final
+    assert final_approach_times(drops) == {'drops': 3, 'median_s': 20.0, 'min_s': 10.0,
+                                           'max_s': 150.0}
+    assert final_approach_times(drops[3:]) is None
 
 
 @pytest.mark.parametrize('n, ranks', [(6, (1, 6)), (10, (2, 9)), (20, (6, 15)), (40, (14, 27)),
