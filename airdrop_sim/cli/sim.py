@@ -57,8 +57,8 @@ def main(argv=None) -> int:
             print(f'  touchdown            {s["touchdown_vertical_mps"]:.2f} m/s down, '
                   f'{s["touchdown_horizontal_mps"]:.2f} m/s over ground')
             print(f'  flight time          {s["flight_time_s"]:.1f} s (wall {s["wall_s"]:.1f} s)')
-            for ph in s['phases']:
-                print(f'  {ph["start_s"]:7.2f} s  {ph["name"]}')
+            for t_s, phase, reason in result.phases:       # with why it was entered
+                print(f'  {t_s:7.2f} s  {phase:17s}  {reason}')
         if args.plot:
             from airdrop_sim.analysis.drop_plots import plot_drop
             plot_drop(result, scenario, args.plot)

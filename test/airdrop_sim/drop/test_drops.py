@@ -132,6 +132,15 @@ def test_cli_prints_the_summary_as_json(capsys):
     assert set(out) == SUMMARY_KEYS
 
 
+def test_cli_prints_each_phase_with_the_reason_it_was_entered(capsys):
+    assert sim_cli.main(['--preset', 'snowflake', '--scenario', 'short_hop']) == 0
+    lines = [ln for ln in capsys.readouterr().out.splitlines() if ' s  ' in ln]
+    phases = [ln.split()[2] for ln in lines]
+    assert phases[0] == 'homing' and phases[-1] == 'landed' and 'flare' in phases, lines
+    flare = next(ln for ln in lines if ln.split()[2] == 'flare')
+    assert 'flare height' in flare and 'release cluster' in flare, flare
+
+
 def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
     bad = tmp_path / 'bad.yaml'
     bad.write_text('name: x\ndescription: y\nrelease: {offset_from_target_ne_m: [0, 0], '
