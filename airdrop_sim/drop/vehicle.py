@@ -28,17 +28,35 @@ class VehicleFigures:
     turn_time_constant_s: float            # track rate reaches 63 % of steady after a step
 
 
+STEADY_FROM_S = 25.0        # the step response is taken as settled from here
+
+
 def _turn_response(plant: Plant, x0, brake_right: float) -> tuple[float, float]:
     """(steady track rate [rad/s], 63 % rise time [s]) after a right-brake step."""
     traj = simulate(plant, x0, 40.0, controls=(0.0, brake_right), record_every=5,
                     stop_at_touchdown=False)
     v = traj.x[:, st.JOINT_VELOCITY_NED]
     track = np.unwrap(np.arctan2(v[:, 1], v[:, 0]))
-    tail = traj.t_s > 25.0
+    tail = traj.t_s > STEADY_FROM_S
     steady = float(np.polyfit(traj.t_s[tail], track[tail], 1)[0])
-    rate = np.gradient(track, traj.t_s)
-    rise = float(traj.t_s[np.argmax(rate >= 0.63 * steady)])
-    return steady, rise
+    if not steady > 0.0:
+        raise ValueError(f'right brake {brake_right} turns the canopy at {steady:.4f} rad/s: '
+                         'a right-brake step must turn it right (steering geometry or '
+                         'aerodynamic derivatives of the preset)')
+    return steady, rise_time_s(traj.t_s, np.gradient(track, traj.t_s), steady)
+
+
+def rise_time_s(t_s, rate, steady: float) -> float:
+    """When the rate reaches 63 % of ``steady`` for good: the first sample after the last
+    one below it, before the settled tail.  The brake step jolts the ground track at once
+    (a side force before any yaw), and on a heavy canopy that jolt alone passes 63 %,
+    which a first crossing would take for the rise (CIMSA P1: 0 s)."""
+    rising = np.asarray(t_s) <= STEADY_FROM_S
+    below = np.flatnonzero(rising & (np.asarray(rate) < 0.63 * steady))
+    if below.size == 0:
+        raise ValueError('the turn rate never falls below 63 % of its steady value: '
+                         'no rise time to measure')
+    return float(t_s[below[-1] + 1])
 
 
 def vehicle_figures(plant: Plant, altitude_m: float, delta_a_max: float = 0.6) -> VehicleFigures:
