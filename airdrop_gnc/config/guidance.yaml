@@ -18,8 +18,8 @@ guidance:
     guidance:
       airspeed_mps: 15.705333565966056
       sink_rate_mps: 3.8475983820645605
-      max_turn_rate_radps: 0.08485371455898029
-      turn_rate_limit_radps: 0.08485371455898029
+      max_turn_rate_radps: 0.08485371455898028
+      turn_rate_limit_radps: 0.08485371455898028
       airspeed_change_full_brake: -0.12553083409597232
       sink_change_full_brake: -0.13466322511253004
       brake_lag_s: 0.5
@@ -37,6 +37,7 @@ guidance:
       final_leg_max_factor: 3.0
       entry_clearance_turn_radii: 1.0
       wind_id_turn: true
+      wind_id_ground_speed_mps: 0.0
       homing_capture_turn_radii: 1.0
       brake_sym_max: 0.5
       final_brake_sym_nominal: 0.2
@@ -72,6 +73,8 @@ guidance:
       drift_down_wind_ratio: 0.7
       drift_down_min_gust_sigma_mps: 0.45
       drift_down_final_s: 15.0
+      drift_down_final_early_s: 0.0
+      drift_down_final_early_miss_m: 5.0
       drift_down_final_cone_rad: 0.8
       drift_down_gust_time_s: 20.0
       drift_down_sink_time_s: 60.0

@@ -33,7 +33,7 @@ master_controller:
         kp: 1.0
         ki_per_s: 1.0
         delta_a_max: 0.6
-        turn_rate_limit_radps: 0.08485371455898029
+        turn_rate_limit_radps: 0.08485371455898028
         heading_gain_per_s: 0.3
         measurement_filter_s: 1.0
       allocation:

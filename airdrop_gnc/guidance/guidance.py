@@ -606,7 +606,8 @@ def _racetrack_entry_need_m(state: GuidanceState, ctx: _Ctx) -> float:
 
 
 def _wind_id_due(state: GuidanceState, ctx: _Ctx, h_need: float):
-    """``wind_id_turn``: in gusty air before the wind estimate has ever converged, once the
+    """``wind_id_turn``: in gusty air, or air whose wind the ground speed already shows
+    (``wind_id_ground_speed_mps``), before the wind estimate has ever converged, once the
     height leaves the whole turn to spare: turn until it converges or the heading has
     gone round ``WIND_ID_MAX_RAD``.  Decided once.  (state, due)."""
     p = ctx.params
@@ -615,8 +616,8 @@ def _wind_id_due(state: GuidanceState, ctx: _Ctx, h_need: float):
     if state.wind_id is None:
         if state.last_wind_ne_mps is not None:
             return replace(state, wind_id=False), False
-        if not _gusty(state, p):
-            return state, False             # undecided: smooth air so far
+        if not _gusty(state, p) and not _windy(ctx):
+            return state, False             # undecided: smooth, calm-looking air so far
         t_turn = WIND_ID_MAX_RAD / p.plan_turn_rate_radps
         state = replace(state, wind_id=ctx.height_m - h_need >= p.sink_rate_mps * t_turn)
     due = (state.wind_id and state.last_wind_ne_mps is None
@@ -624,6 +625,12 @@ def _wind_id_due(state: GuidanceState, ctx: _Ctx, h_need: float):
     if state.wind_id and not due:
         state = replace(state, wind_id=False)
     return state, due
+
+
+def _windy(ctx: _Ctx) -> bool:
+    """``wind_id_ground_speed_mps``: the ground speed alone shows a wind."""
+    gate = ctx.params.wind_id_ground_speed_mps
+    return gate > 0.0 and abs(ctx.ground_speed_mps - ctx.params.airspeed_mps) > gate
 
 
 def _wind_id(state: GuidanceState, ctx: _Ctx):
@@ -1517,7 +1524,25 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
     # the flare is flown on from where it starts: aim that far short of the target
     t_flare = ctx.mission.flare_height_m / p.sink_rate_mps
     aim = dd.station_ne_m(ctx.mission.target_ne_m, wind, va, upwind, t_flare)
-    if t_go > p.drift_down_final_s:
+    cone = dd.landing_cone_rad(math.hypot(*wind), va, p.drift_down_final_ground_speed_ratio,
+                               p.drift_down_final_cone_rad)
+
+    def final_heading():
+        # the bias shrinks to nothing at touchdown: upwind in hand until the end
+        b = p.drift_down_final_bias_m * min(1.0, t_go / p.drift_down_final_s)
+        aim_now = (aim[0] + b * math.cos(upwind), aim[1] + b * math.sin(upwind))
+        return dd.final_heading_rad(ctx.pos_ne_m, aim_now, wind, va, t_go, upwind, cone)
+
+    holding = t_go > p.drift_down_final_s
+    window_s = max(p.drift_down_final_s, p.drift_down_final_early_s)
+    early = None
+    if holding and t_go <= p.drift_down_final_early_s:
+        # the final may begin early where it already predicts a landing near the target;
+        # begun, it goes on (an updraft beyond the early window returns to the hold)
+        early = final_heading()
+        holding = (state.phase != 'final_approach'
+                   and early[1] > p.drift_down_final_early_miss_m)
+    if holding:
         station = dd.station_ne_m(aim, wind, va, upwind, p.drift_down_final_s)
         # kept upwind by what gusts above the airspeed are expected to push it back by
         margin = (p.drift_down_upwind_margin_mps * (t_go - p.drift_down_final_s)
@@ -1541,19 +1566,12 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
             # an updraft gave back more time than the final takes: hold again
             state, ch = _enter(state, 'energy_management', ctx.t_s,
                                f'drift-down: {t_go:.0f} s to go again, more than the '
-                               f'final\'s {p.drift_down_final_s:.0f} s: holding station, '
+                               f'final\'s {window_s:.0f} s: holding station, '
                                f'{d.station_error_m:.0f} m off')
             changes.append(ch)
     else:
         side = state.drift_side
-        # the bias shrinks to nothing at touchdown: upwind in hand until the end
-        b = p.drift_down_final_bias_m * t_go / p.drift_down_final_s
-        aim_now = (aim[0] + b * math.cos(upwind), aim[1] + b * math.sin(upwind))
-        cone = dd.landing_cone_rad(math.hypot(*wind), va,
-                                   p.drift_down_final_ground_speed_ratio,
-                                   p.drift_down_final_cone_rad)
-        psi_d, miss = dd.final_heading_rad(ctx.pos_ne_m, aim_now, wind, va, t_go, upwind,
-                                           cone)
+        psi_d, miss = early if early is not None else final_heading()
         what = f'final into the wind, {miss:.0f} m predicted miss'
         if state.phase == 'energy_management':
             state, ch = _enter(state, 'final_approach', ctx.t_s,

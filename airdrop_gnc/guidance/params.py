@@ -85,6 +85,10 @@ class GuidanceParams:
                    'converged, homing turns at the planned rate until it does (at most one '
                    'turn), where the height leaves that turn to spare: the racetrack is '
                    'planned in the wind, not in still air')
+    wind_id_ground_speed_mps: float = _f(
+        0.0, ge=0.0, doc='wind_id_turn in smooth air too, once the ground speed differs '
+                         'from the airspeed by more than this [m/s] (a wind at least that '
+                         'strong, which a plan in still air would ignore; 0: gusty air only)')
     homing_capture_turn_radii: float = _f(
         1.0, ge=0.0, doc='homing ends this many turn radii outside the loiter circle')
 
@@ -204,6 +208,13 @@ class GuidanceParams:
     drift_down_final_s: float = _f(
         15.0, ge=0.0, doc='drift-down: its last seconds [s] are flown within '
                           'drift_down_final_cone_rad of into the wind')
+    drift_down_final_early_s: float = _f(
+        0.0, ge=0.0, doc='drift-down: with up to this much time to go [s] (above '
+                         'drift_down_final_s; 0: never) the final begins as soon as it '
+                         'predicts a miss within drift_down_final_early_miss_m')
+    drift_down_final_early_miss_m: float = _f(
+        5.0, ge=0.0, doc='drift-down: the predicted miss [m] under which the final begins '
+                         'early (drift_down_final_early_s)')
     drift_down_final_cone_rad: float = _f(
         0.8, gt=0.0, le=math.pi, doc='drift-down: the heading cone about into the wind of '
                                      'the last drift_down_final_s [rad]')

@@ -294,6 +294,41 @@ def test_the_final_may_turn_as_far_off_the_wind_as_a_still_air_landing_allows():
     assert narrow + 0.2 < wide <= math.acos(5.6 / (2 * AIRSPEED)) + 0.01
 
 
+EARLY = dataclasses.replace(PARAMS, drift_down_final_early_s=25.0,
+                            drift_down_final_early_miss_m=5.0)
+
+
+def drift_down_at(params, north_m, height_m, state=None, t0=0.0, wind_ne=(0.0, 7.0),
+                  east_m=17.6):
+    """The guidance state after four steps at (north_m, east_m) from the target, height_m
+    up (by default 17.6 m downwind: 20 s into the wind at 0.8 m/s from the flare's aim,
+    1.6 m downwind)."""
+    if state is None:
+        state = dataclasses.replace(guidance_init(MISSION, params, 0.0), started=True,
+                                    sink_var_m2ps2=1.4 ** 2)
+    for k in range(4):
+        t = t0 + 0.25 * (k + 1)
+        state, _, _ = guidance_step(state, nav(t, north_m, east_m, height_m, UPWIND, wind_ne),
+                                    wind_estimate(t, wind_ne), MISSION, params, t)
+    assert state.drift_down
+    return state
+
+
+def test_the_final_may_begin_early_where_it_already_predicts_a_landing_near_the_target():
+    """101 m up (20 s to go above the 9-m flare at 4.6 m/s) in 7 m/s, where 20 s into the
+    wind end on the target: with the early window it flies its final from here; 150 m
+    across the wind it cannot land there and holds; 30 s out is beyond the window;
+    without the window it holds until 15 s are left."""
+    assert drift_down_at(PARAMS, 0.0, 101.0).phase == 'energy_management'
+    early = drift_down_at(EARLY, 0.0, 101.0)
+    assert early.phase == 'final_approach', early.status
+    assert drift_down_at(EARLY, 150.0, 101.0).phase == 'energy_management'
+    assert drift_down_at(EARLY, 0.0, 9.0 + 30.0 * 4.6).phase == 'energy_management'
+    # begun, it goes on within the window though the landing it predicts moves away
+    on = drift_down_at(EARLY, 150.0, 97.0, state=early, t0=1.0)
+    assert on.phase == 'final_approach' and 'final into the wind' in on.status, on.status
+
+
 def test_drift_down_parameters_are_validated():
     for name, bad in [('drift_down_wind_ratio', -0.1), ('drift_down_final_s', -1.0),
                       ('drift_down_final_cone_rad', 0.0), ('drift_down_final_cone_rad', 4.0),
@@ -302,6 +337,7 @@ def test_drift_down_parameters_are_validated():
                       ('drift_down_half_width_turn_radii', 0.0),
                       ('drift_down_max_offset_rad', 0.0), ('drift_down_max_offset_rad', 3.5),
                       ('drift_down_final_ground_speed_ratio', -0.1),
-                      ('drift_down_final_bias_m', -1.0)]:
+                      ('drift_down_final_bias_m', -1.0), ('drift_down_final_early_s', -1.0),
+                      ('drift_down_final_early_miss_m', -0.1)]:
         with pytest.raises(ParameterError, match=name):
             validate(dataclasses.replace(PARAMS, **{name: bad}))

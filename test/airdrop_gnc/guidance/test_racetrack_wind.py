@@ -19,6 +19,7 @@ from airdrop_gnc.guidance import Mission, guidance_init, guidance_step
 from airdrop_gnc.guidance import guidance as gd
 from airdrop_gnc.guidance import planner as pl
 from airdrop_gnc.navigation.estimate import WindEstimate
+from airdrop_sim.params_io import ParameterError, validate
 
 MISSION = Mission(loiter_radius_m=220.0, final_approach_length_m=340.0, flare_height_m=7.5)
 WIND_NE = (0.0, 7.0)
@@ -67,6 +68,29 @@ def test_in_smooth_air_there_is_no_turn_and_the_flight_is_unchanged():
     off = fly(drop_params(), 60.0, gusty=False)
     assert not turning_steps(on)
     assert on.touchdown_ne_m == off.touchdown_ne_m
+
+
+def test_in_smooth_air_a_ground_speed_that_shows_a_wind_starts_the_turn():
+    """Smooth air, homing downwind in 7 m/s: 22.7 m/s over the ground on 15.7 m/s of
+    airspeed, beyond the 2-m/s gate, so it turns as in gusty air until the estimate
+    converges; in calm air the ground speed shows no wind and it does not turn.  (The
+    turn costs this canopy its landing here, 88 m long against 1 m without it: the mock
+    estimate converges at 60 s whether it turns or not, and no drop configuration but an
+    explicit ``--set`` turns the gate on.)"""
+    params = drop_params(wind_id_turn=True, wind_id_ground_speed_mps=2.0)
+    f = fly(params, 60.0, gusty=False)
+    steps = turning_steps(f)
+    assert steps and steps[0] * 0.25 <= 10.0, steps[:3]
+    assert abs((steps[-1] + 1) * 0.25 - 60.0) <= 0.5
+    assert f.landed
+    calm = kp.fly(kp.GPDAS, params, MISSION, (-1200.0, 0.0), 1200.0, 0.5 * math.pi,
+                  kp.steady_wind((0.0, 0.0)), wind_converged_after_s=60.0)
+    assert not turning_steps(calm)
+
+
+def test_a_negative_ground_speed_gate_is_refused_by_name():
+    with pytest.raises(ParameterError, match='wind_id_ground_speed_mps'):
+        validate(dataclasses.replace(drop_params(), wind_id_ground_speed_mps=-1.0))
 
 
 def test_a_wind_that_never_converges_ends_the_turn_after_one_full_circle():
