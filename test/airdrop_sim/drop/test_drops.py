@@ -54,6 +54,17 @@ def test_lands_within_15_m(preset, scenario):
     assert starts == sorted(starts)
 
 
+def test_the_third_preset_flies_a_whole_drop_too():
+    """cimsa_p1 (900 ft^2, ~538 kg, glide 2.6), which the guidance was not tuned on, in
+    calm air: seeds 0-7 land 2.9-10.5 m off on the pinned build (seed 0: 4.0 m).  Its
+    brake step's first jolt once made its turn time constant 0 s and no drop of it
+    could be set up."""
+    s = drop('cimsa_p1', 'calm').summary
+    assert s['miss_m'] < 15.0, s
+    names = [p['name'] for p in s['phases']]
+    assert names[0] == 'homing' and 'final_approach' in names and 'flare' in names
+
+
 def test_wind_estimate_within_1_mps_after_the_first_full_turn():
     # snowflake loiters in tight circles (the big gpdas canopy may not close one); seed 1
     # is the first seed whose flight has a full turn before the final approach
