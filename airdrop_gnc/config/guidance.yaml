@@ -38,6 +38,8 @@ guidance:
       entry_clearance_turn_radii: 1.0
       wind_id_turn: true
       wind_id_ground_speed_mps: 0.0
+      pass_low_intercept: false
+      low_direct: false
       homing_capture_turn_radii: 1.0
       brake_sym_max: 0.5
       final_brake_sym_nominal: 0.2

@@ -528,14 +528,19 @@ def _plan_needed(state: GuidanceState, ctx: _Ctx):
 
 # --- phases --------------------------------------------------------------------------------
 
+def _enter_then(state: GuidanceState, ctx: _Ctx, phase: str, reason: str, fly):
+    """Enter ``phase`` (logged with ``reason``) and fly this step with ``fly``."""
+    state, ch = _enter(state, phase, ctx.t_s, reason)
+    state, cmd, more = fly(state, ctx)
+    return state, cmd, (ch,) + more
+
+
 def _enter_final_line(state: GuidanceState, ctx: _Ctx, approach, length_m: float,
                       reason: str):
     """Homing straight onto the final line, already on it, ``length_m`` from the target."""
     state = replace(state, on_final_line=True, final_line_heading_rad=approach.heading_rad,
                     final_length_m=length_m)
-    state, ch = _enter(state, 'final_approach', ctx.t_s, reason)
-    state, cmd, more = _final_approach(state, ctx)
-    return state, cmd, (ch,) + more
+    return _enter_then(state, ctx, 'final_approach', reason, _final_approach)
 
 
 def _homing(state: GuidanceState, ctx: _Ctx):
@@ -545,11 +550,9 @@ def _homing(state: GuidanceState, ctx: _Ctx):
         h_need = _racetrack_entry_need_m(state, ctx)
         state = replace(state, height_needed_m=h_need, height_excess_m=ctx.height_m - h_need)
     if ctx.height_m <= h_need:
-        state, ch = _enter(state, 'final_approach', ctx.t_s,
+        return _enter_then(state, ctx, 'final_approach',
                            f'height {ctx.height_m:.0f} m <= {h_need:.0f} m the approach needs: '
-                           f'no energy to burn')
-        state, cmd, more = _final_approach(state, ctx)
-        return state, cmd, (ch,) + more
+                           f'no energy to burn', _final_approach)
     state, wind_id = _wind_id_due(state, ctx, h_need)
     if wind_id:
         return _wind_id(state, ctx)
@@ -577,10 +580,8 @@ def _homing(state: GuidanceState, ctx: _Ctx):
     if dist <= capture or passing_entry:
         where = (f'{dist:.0f} m from the loiter point (<= {capture:.0f} m)' if dist <= capture
                  else 'passing the final-leg entry inbound, too high for the line')
-        state, ch = _enter(state, 'energy_management', ctx.t_s,
-                           f'{where}, {ctx.height_m - h_need:.0f} m to burn')
-        state, cmd, more = _energy_management(state, ctx)
-        return state, cmd, (ch,) + more
+        return _enter_then(state, ctx, 'energy_management',
+                           f'{where}, {ctx.height_m - h_need:.0f} m to burn', _energy_management)
     course = math.atan2(de, dn)
     psi_d = pl.heading_for_course(course, p.airspeed_mps, ctx.wind_ne_mps)
     turn = _heading_turn(psi_d, ctx.heading_rad, p)
@@ -752,11 +753,9 @@ def _energy_management(state: GuidanceState, ctx: _Ctx):
     if crossing or stuck:
         why = ('' if crossing else
                ': no point of the next loiter lap meets the need, approach from here')
-        state, ch = _enter(state, 'final_approach', ctx.t_s,
+        return _enter_then(state, ctx, 'final_approach',
                            f'height {ctx.height_m:.0f} m <= {h_need:.0f} m the approach from '
-                           f'here needs: leave the loiter{why}')
-        state, cmd, more = _final_approach(state, ctx)
-        return state, cmd, (ch,) + more
+                           f'here needs: leave the loiter{why}', _final_approach)
     lam = 1.0 if p.loiter_direction == 'clockwise' else -1.0
     cn, ce = ctx.mission.loiter_ne_m
     rn, re_ = ctx.pos_ne_m[0] - cn, ctx.pos_ne_m[1] - ce
@@ -808,12 +807,10 @@ def _homing_to_pattern(state: GuidanceState, ctx: _Ctx):
     if dist <= capture or near_leg:
         where = (f'{dist:.0f} m from the racetrack entry (<= {capture:.0f} m)'
                  if dist <= capture else 'beside the downwind leg')
-        state, ch = _enter(state, 'energy_management', ctx.t_s,
+        return _enter_then(state, ctx, 'energy_management',
                            f'{where}, {ctx.height_m - state.height_needed_m:.0f} m to burn: '
                            f'racetrack, downwind leg on the '
-                           f'{"right" if side > 0 else "left"} of the final line')
-        state, cmd, more = _racetrack(state, ctx)
-        return state, cmd, (ch,) + more
+                           f'{"right" if side > 0 else "left"} of the final line', _racetrack)
     state = replace(state, pattern_heading_rad=None)
     course = math.atan2(de, dn)
     psi_d = pl.heading_for_course(course, p.airspeed_mps, ctx.wind_ne_mps)
@@ -893,12 +890,10 @@ def _racetrack(state: GuidanceState, ctx: _Ctx):
     join_need = pt.join_need_m(approach, p, side, ctx.plan_pose, min_end, ctx.wind_ne_mps)
     if not on_leg and ctx.plan_height_m <= join_need and pl.solve_final_length(
             ctx.plan_pose, ctx.plan_height_m, approach, ctx.wind_ne_mps, p).status != 'high':
-        state, ch = _enter(state, 'final_approach', ctx.t_s,
+        return _enter_then(state, ctx, 'final_approach',
                            f'height {ctx.plan_height_m:.0f} m <= {join_need:.0f} m the way '
                            f'onto the downwind leg and the shortest final from it need: '
-                           f'intercept the line')
-        state, cmd, more = _final_approach(state, ctx)
-        return state, cmd, (ch,) + more
+                           f'intercept the line', _final_approach)
     course = pt.downwind_course_rad(approach, p, side, ctx.pos_ne_m)
     psi_d = pl.heading_for_course(course, p.airspeed_mps, ctx.wind_ne_mps)
     if abs(pl.wrap_pi(psi_d - ctx.heading_rad)) > pt.TURN_BACK_HEADING_RAD:
@@ -953,11 +948,18 @@ def _racetrack_pass(state: GuidanceState, ctx: _Ctx, approach: pl.Approach):
                 * p.turn_radius_m:
             state = replace(state, pattern_pass=False, on_final_line=True,
                             final_line_heading_rad=approach.heading_rad, final_length_m=along)
-            state, ch = _enter(state, 'final_approach', ctx.t_s,
+            return _enter_then(state, ctx, 'final_approach',
                                f'passing over the target {along:.0f} m out at {h_avail:.0f} m: '
-                               f'within what the brake can steepen, final')
-            state, cmd, more = _final_line(state, ctx)
-            return state, cmd, (ch,) + more
+                               f'within what the brake can steepen, final', _final_line)
+        if p.pass_low_intercept and required >= glide_steep:
+            # off the line with no height to burn: a pass would fly on braked, the line
+            # ahead out of reach (a canopy 550 m off it, 900 m downwind, flew so for
+            # 160 s), so the final approach takes it from here
+            state = replace(state, pattern_pass=False, final_turn_sign=0)
+            return _enter_then(state, ctx, 'final_approach',
+                               f'passing over the target {along:.0f} m out at {h_avail:.0f} m, '
+                               f'{abs(cross):.0f} m off the line, with nothing to burn: '
+                               f'intercept the line', _final_approach)
     w_along = (math.cos(approach.heading_rad) * ctx.wind_ne_mps[0]
                + math.sin(approach.heading_rad) * ctx.wind_ne_mps[1])
     brake = pl.s_turn_brake(p, w_along)
@@ -1027,11 +1029,21 @@ def _intercept(state: GuidanceState, ctx: _Ctx, approach: pl.Approach, sol: pl.L
     radius = pl.loiter_radius_m(ctx.mission, p, math.hypot(*ctx.wind_ne_mps))
     if sol.status == 'high' and sol.residual_m > (RETURN_TO_LOITER_LAP_FRACTION
                                                   * 2.0 * math.pi * radius):
-        state, ch = _enter(state, 'energy_management', ctx.t_s,
+        return _enter_then(state, ctx, 'energy_management',
                            f'too high for the approach ({sol.residual_m:.0f} m of path to '
-                           f'spare at the longest final leg): back to the loiter')
-        state, cmd, more = _energy_management(state, ctx)
-        return state, cmd, (ch,) + more
+                           f'spare at the longest final leg): back to the loiter',
+                           _energy_management)
+    if p.low_direct and sol.status == 'low':
+        # no entry within reach: straight at the flare point.  (The Dubins path chases an
+        # entry that drifts upwind in the air mass; a cargo canopy 600 m off the line
+        # flew on parallel to it to the ground.)
+        dn = approach.flare_point_ne_m[0] - ctx.pos_ne_m[0]
+        de = approach.flare_point_ne_m[1] - ctx.pos_ne_m[1]
+        psi_d = pl.heading_for_course(math.atan2(de, dn), p.airspeed_mps, ctx.wind_ne_mps)
+        state = replace(state, final_length_m=sol.length_m, status=ctx.status(
+            f'intercept, low: straight at the flare point, {math.hypot(dn, de):.0f} m'))
+        return state, _command(ctx.t_s, state, p, _heading_turn(psi_d, ctx.heading_rad, p),
+                               0.0, psi_d, p.brake_sym_max), ()
     if sol.status == 'matched':
         t_pre = pl.pre_final_time_s(ctx.plan_height_m, approach, sol.length_m, p)
     else:   # aim where the entry is when the shortest path gets there
@@ -1182,11 +1194,9 @@ def _final_line(state: GuidanceState, ctx: _Ctx):
         state = replace(state, final_line_heading_rad=None, final_length_m=None,
                         pattern_heading_rad=None, pattern_pass=False)
         again = 'round the racetrack again' if p.terminal_pattern else 'back to the loiter'
-        state, ch = _enter(state, 'energy_management', ctx.t_s,
+        return _enter_then(state, ctx, 'energy_management',
                            f'{-along:.0f} m past the flare point, {h_avail:.0f} m high: '
-                           f'{again}')
-        state, cmd, more = _energy_management(state, ctx)
-        return state, cmd, (ch,) + more
+                           f'{again}', _energy_management)
     if along <= 0.0 or h_avail <= 0.0:
         required, brake, glide_max = 0.0, p.brake_sym_max, 0.0
     else:

@@ -89,6 +89,13 @@ class GuidanceParams:
         0.0, ge=0.0, doc='wind_id_turn in smooth air too, once the ground speed differs '
                          'from the airspeed by more than this [m/s] (a wind at least that '
                          'strong, which a plan in still air would ignore; 0: gusty air only)')
+    pass_low_intercept: bool = _f(
+        False, doc='the racetrack\'s pass over the target (pattern_upwind_pass), off the '
+                   'final line with no height left to burn, hands over to the final '
+                   'approach\'s intercept instead of flying on braked')
+    low_direct: bool = _f(
+        False, doc='an intercept with no final-leg entry within reach (low) flies straight '
+                   'at the flare point instead of a Dubins path to the entry')
     homing_capture_turn_radii: float = _f(
         1.0, ge=0.0, doc='homing ends this many turn radii outside the loiter circle')
 

@@ -160,12 +160,13 @@ def _racetrack_state(params, sink_var):
                                sink_var_m2ps2=sink_var)
 
 
-def _step_upwind(params, along_m, height=700.0, sink_var=GUSTY_VAR):
-    """On the final line ``along_m`` downwind of the flare point, heading up it (west)."""
+def _step_upwind(params, along_m, height=700.0, sink_var=GUSTY_VAR, north_m=0.0):
+    """``along_m`` downwind of the flare point (``north_m`` north of the final line),
+    heading up the line (west)."""
     approach = pl.make_approach(MISSION, params, WEST, WIND_NE)
     fn, fe = approach.flare_point_ne_m
     psi = WEST
-    nav = kp._nav(0.0, [fn, fe + along_m, -height, psi, 0.0, 0.0],
+    nav = kp._nav(0.0, [fn + north_m, fe + along_m, -height, psi, 0.0, 0.0],
                   [15.7 * math.cos(psi) + WIND_NE[0], 15.7 * math.sin(psi) + WIND_NE[1], 3.74])
     wind = WindEstimate(t_s=0.0, wind_ned_mps=np.array([WIND_NE[0], WIND_NE[1], 0.0]),
                         airspeed_mps=15.7, covariance=np.eye(3) * 0.1, converged=True)
@@ -201,3 +202,27 @@ def test_low_on_the_pass_it_becomes_the_final():
     state, _, changes = _step_upwind(params, 300.0, height=MISSION.flare_height_m + 110.0)
     assert [c.phase for c in changes] == ['final_approach'], [c.reason for c in changes]
     assert state.on_final_line
+
+
+def test_off_the_line_with_nothing_to_burn_the_pass_hands_over_to_the_intercept():
+    """900 m out and 600 m north of the line at 200 m, heading up it: far outside the
+    capture corridor, a glide of 4.7 needed where the brake could steepen it to 1.6 (no
+    height to burn).  As the pass it would fly on braked toward a line out of reach;
+    with ``pass_low_intercept`` it is the final approach, and with ``low_direct`` too
+    its intercept, with no entry within reach, heads straight at the flare point."""
+    base = drop_params(pattern_upwind_pass=True)
+    state, cmd, changes = _step_upwind(base, 900.0, height=200.0, north_m=600.0)
+    assert state.pattern_pass and not changes and cmd.brake_sym > 0.0, state.status
+    handed = dataclasses.replace(base, pass_low_intercept=True)
+    state, _, changes = _step_upwind(handed, 900.0, height=200.0, north_m=600.0)
+    assert [c.phase for c in changes] == ['final_approach'], state.status
+    assert 'nothing to burn: intercept the line' in changes[0].reason
+    assert not state.pattern_pass and 'intercept' in state.status
+    direct = dataclasses.replace(handed, low_direct=True)
+    state, cmd, _ = _step_upwind(direct, 900.0, height=200.0, north_m=600.0)
+    assert 'straight at the flare point' in state.status, state.status
+    fn, fe = pl.make_approach(MISSION, direct, WEST, WIND_NE).flare_point_ne_m
+    course = math.atan2(fe - (fe + 900.0), fn - (fn + 600.0))
+    assert cmd.heading_demand_rad == pytest.approx(
+        pl.heading_for_course(course, direct.airspeed_mps, WIND_NE))
+    assert cmd.brake_sym == 0.0
