@@ -955,7 +955,7 @@ def _racetrack_pass(state: GuidanceState, ctx: _Ctx, approach: pl.Approach):
             # off the line with no height to burn: a pass would fly on braked, the line
             # ahead out of reach (a canopy 550 m off it, 900 m downwind, flew so for
             # 160 s), so the final approach takes it from here
-            state = replace(state, pattern_pass=False, final_turn_sign=0)
+            state = replace(state, pattern_pass=False)
             return _enter_then(state, ctx, 'final_approach',
                                f'passing over the target {along:.0f} m out at {h_avail:.0f} m, '
                                f'{abs(cross):.0f} m off the line, with nothing to burn: '
@@ -1534,13 +1534,13 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
     # the flare is flown on from where it starts: aim that far short of the target
     t_flare = ctx.mission.flare_height_m / p.sink_rate_mps
     aim = dd.station_ne_m(ctx.mission.target_ne_m, wind, va, upwind, t_flare)
-    cone = dd.landing_cone_rad(math.hypot(*wind), va, p.drift_down_final_ground_speed_ratio,
-                               p.drift_down_final_cone_rad)
 
     def final_heading():
         # the bias shrinks to nothing at touchdown: upwind in hand until the end
         b = p.drift_down_final_bias_m * min(1.0, t_go / p.drift_down_final_s)
         aim_now = (aim[0] + b * math.cos(upwind), aim[1] + b * math.sin(upwind))
+        cone = dd.landing_cone_rad(math.hypot(*wind), va, p.drift_down_final_ground_speed_ratio,
+                                   p.drift_down_final_cone_rad)
         return dd.final_heading_rad(ctx.pos_ne_m, aim_now, wind, va, t_go, upwind, cone)
 
     holding = t_go > p.drift_down_final_s
