@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
+from airdrop_gnc.guidance.wind_forecast import check_profile_fields
 from airdrop_sim.params_io import ParameterError, from_mapping, load_yaml, spec
 from airdrop_sim.sensors.suite import SensorSuiteParams
 
@@ -54,6 +55,22 @@ class WindSpec:
 
 
 @dataclass(frozen=True)
+class WindForecastSpec:
+    """The wind profile the mission is told to expect (a forecast or a dropsonde's), not
+    the wind the drop meets: meteorological, at heights above the drop zone."""
+
+    height_m: tuple[float, ...] = _f((), ge=0.0, le=15000.0, doc='increasing')
+    from_deg: tuple[float, ...] = _f((), ge=-360.0, le=360.0, doc='blowing from')
+    speed_mps: tuple[float, ...] = _f((), ge=0.0, le=40.0)
+
+    def __post_init__(self):
+        problem = check_profile_fields(self.height_m, self.from_deg, self.speed_mps)
+        if problem:
+            raise ParameterError(problem.split(' ', 1)[0].replace('wind_forecast_', ''),
+                                 problem.replace('wind_forecast_', ''))
+
+
+@dataclass(frozen=True)
 class Scenario:
     name: str = _f()
     description: str = _f()
@@ -61,6 +78,7 @@ class Scenario:
     target_ne_m: tuple[float, float] = _f((0.0, 0.0))
     drop_zone: DropZone = field(default_factory=DropZone, metadata=spec())
     wind: WindSpec = field(default_factory=WindSpec, metadata=spec())
+    wind_forecast: WindForecastSpec = field(default_factory=WindForecastSpec, metadata=spec())
     sensors: SensorSuiteParams = field(default_factory=SensorSuiteParams, metadata=spec())
     max_duration_s: float = _f(3600.0, gt=0.0, le=20000.0)
 

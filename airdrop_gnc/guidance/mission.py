@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from airdrop_sim.params_io import spec
+from airdrop_gnc.guidance.wind_forecast import WindProfile, check_profile_fields
+from airdrop_sim.params_io import ParameterError, spec
 
 
 def _f(default=None, **kw):
@@ -17,7 +18,9 @@ def _f(default=None, **kw):
 class Mission:
     """Target, loiter ("hovering") point and the figures guidance plans with.
 
-    Points are (north, east) in the drop-zone NED frame [m], on the ground.
+    Points are (north, east) in the drop-zone NED frame [m], on the ground.  The wind
+    forecast (a forecast or dropsonde profile, meteorological: blowing from, clockwise
+    from north) is three parallel arrays, empty when there is none.
     """
 
     target_ne_m: tuple[float, float] = _f((0.0, 0.0))
@@ -28,3 +31,23 @@ class Mission:
     flare_height_m: float = _f(8.0, ge=0.0)
     navigation_mode: str = _f('ins_gnss', choices=('ins_gnss', 'gnss_only'))
     control_mode: str = _f('auto', choices=('auto', 'ground'))
+    wind_forecast_height_m: tuple[float, ...] = _f(
+        (), ge=0.0, le=15000.0, doc='heights of the forecast profile above the drop zone, '
+                                    'increasing [m]')
+    wind_forecast_from_deg: tuple[float, ...] = _f(
+        (), ge=-360.0, le=360.0, doc='forecast wind direction at each height, blowing from, '
+                                     'clockwise from north [deg]')
+    wind_forecast_speed_mps: tuple[float, ...] = _f(
+        (), ge=0.0, le=40.0, doc='forecast wind speed at each height [m/s]')
+
+    def __post_init__(self):
+        problem = check_profile_fields(self.wind_forecast_height_m, self.wind_forecast_from_deg,
+                                       self.wind_forecast_speed_mps)
+        if problem:
+            raise ParameterError(problem.split(' ', 1)[0], problem)
+
+    def wind_forecast(self) -> WindProfile | None:
+        """The forecast profile, or None when the mission has none."""
+        return WindProfile.from_meteorological(self.wind_forecast_height_m,
+                                               self.wind_forecast_from_deg,
+                                               self.wind_forecast_speed_mps)

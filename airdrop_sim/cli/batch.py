@@ -7,8 +7,9 @@ import sys
 
 import numpy as np
 
-from airdrop_sim.cli.common import (add_gnc_set_argument, gnc_config_with_sets, print_json,
-                                    run, sets_suffix)
+from airdrop_sim.cli.common import (add_dropsonde_argument, add_gnc_set_argument,
+                                    gnc_config_with_sets, print_json, run, sets_suffix,
+                                    with_dropsonde)
 from airdrop_sim.model.presets import DEFAULT_PRESET, load_params
 from airdrop_sim.scenario import load_scenario
 
@@ -48,6 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
                     'navigation errors.')
     add_seeded_drop_arguments(ap)
     add_gnc_set_argument(ap)
+    add_dropsonde_argument(ap)
     ap.add_argument('--plot', metavar='PNG', default=None,
                     help='also write the landing scatter and the floor to this PNG (an '
                          'existing file is refused before any drop is flown)')
@@ -67,7 +69,7 @@ def main(argv=None) -> int:
         from airdrop_sim.drop.stats import accuracy, final_approach_times, floor_medians
         from airdrop_sim.drop.batch_plot import refuse_existing, write_batch_plot
         params = load_params(args.preset)
-        scenario = load_scenario(args.scenario)
+        scenario = with_dropsonde(load_scenario(args.scenario), args.dropsonde)
         config, assignments = gnc_config_with_sets(params, scenario, args.gnc_set)
         if args.plot is not None:
             refuse_existing(args.plot)
@@ -90,6 +92,7 @@ def main(argv=None) -> int:
         floor = floor_medians(drops)
         final = final_approach_times(drops)
         out = {'preset': params.name, 'scenario': scenario.name, 'gnc_set': assignments,
+               'dropsonde': None if args.dropsonde is None else list(args.dropsonde),
                'accuracy': acc,
                'navigation_mean': nav_mean, 'wall_s_per_drop': wall,
                'floor_median_m': [{'horizon_s': h, 'median_m': m} for h, m in floor.items()],

@@ -29,6 +29,36 @@ def add_gnc_set_argument(ap: argparse.ArgumentParser) -> None:
                          'validated like a preset; nothing derived from it is recomputed)')
 
 
+def add_dropsonde_argument(ap: argparse.ArgumentParser) -> None:
+    """--dropsonde SCALE,TURN_DEG: tell the mission the scenario's own mean wind profile."""
+    ap.add_argument('--dropsonde', metavar='SCALE,TURN_DEG', type=dropsonde_error, default=None,
+                    help="give the mission a wind forecast: the scenario's own mean wind "
+                         "profile (no turbulence, no gusts), its speed times SCALE and its "
+                         "direction turned by TURN_DEG (1,0: exact; 1.2,20: 20 %% too strong "
+                         "and turned 20 deg); replaces the scenario's wind_forecast")
+
+
+def dropsonde_error(text: str) -> tuple[float, float]:
+    """Parse 'SCALE,TURN_DEG' (a scale in [0, 3], a turn in [-180, 180] deg)."""
+    try:
+        values = float_list(text)
+    except argparse.ArgumentTypeError:
+        values = []
+    if len(values) != 2 or not 0.0 <= values[0] <= 3.0 or not -180.0 <= values[1] <= 180.0:
+        raise argparse.ArgumentTypeError(
+            f'expected SCALE,TURN_DEG with SCALE in [0, 3] and TURN_DEG in [-180, 180], '
+            f'got {text!r}')
+    return values[0], values[1]
+
+
+def with_dropsonde(scenario, error):
+    """``scenario`` told its own mean wind profile (``--dropsonde``), or as it is."""
+    if error is None:
+        return scenario
+    from airdrop_sim.drop.dropsonde import with_dropsonde_forecast
+    return with_dropsonde_forecast(scenario, speed_scale=error[0], turn_deg=error[1])
+
+
 def gnc_config_with_sets(params, scenario, texts):
     """(config, assignments): ``drop_setup``'s configuration with the ``--set`` texts
     applied, or (None, {}) when there are none (each drop then sets itself up)."""

@@ -5,8 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from airdrop_sim.cli.common import (add_gnc_set_argument, gnc_config_with_sets, print_json,
-                                    run, sets_suffix)
+from airdrop_sim.cli.common import (add_dropsonde_argument, add_gnc_set_argument,
+                                    gnc_config_with_sets, print_json, run, sets_suffix,
+                                    with_dropsonde)
 from airdrop_sim.model.presets import DEFAULT_PRESET, load_params
 from airdrop_sim.scenario import load_scenario
 
@@ -26,6 +27,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument('--json', action='store_true', help='print the summary as JSON')
     ap.add_argument('--plot', metavar='FILE.png', help='plot the drop to this file')
     add_gnc_set_argument(ap)
+    add_dropsonde_argument(ap)
     return ap
 
 
@@ -37,7 +39,7 @@ def main(argv=None) -> int:
             raise ValueError(f'--seed must be >= 0, got {args.seed}')
         from airdrop_sim.drop.run import run_drop
         params = load_params(args.preset)
-        scenario = load_scenario(args.scenario)
+        scenario = with_dropsonde(load_scenario(args.scenario), args.dropsonde)
         config, assignments = gnc_config_with_sets(params, scenario, args.gnc_set)
 
         def progress(t, h):
@@ -49,6 +51,8 @@ def main(argv=None) -> int:
         else:
             s = result.summary
             sets = sets_suffix(assignments)
+            if args.dropsonde is not None:
+                sets += f', dropsonde {args.dropsonde[0]:g},{args.dropsonde[1]:g}'
             print(f'{params.name} in {scenario.name}, seed {args.seed}{sets}')
             print(f'  miss                 {s["miss_m"]:.1f} m at ENU {s["landing_enu_m"][0]:.1f}, '
                   f'{s["landing_enu_m"][1]:.1f} m')

@@ -124,7 +124,10 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
                       loiter_radius_m=math.ceil(1.3 * radius),
                       expected_glide_ratio=min(10.0, vehicle.glide_ratio),
                       final_approach_length_m=max(100.0, math.ceil(2.0 * radius)),
-                      flare_height_m=max(3.0, min(10.0, 2.0 * vehicle.sink_rate_mps)))
+                      flare_height_m=max(3.0, min(10.0, 2.0 * vehicle.sink_rate_mps)),
+                      wind_forecast_height_m=scenario.wind_forecast.height_m,
+                      wind_forecast_from_deg=scenario.wind_forecast.from_deg,
+                      wind_forecast_speed_mps=scenario.wind_forecast.speed_mps)
     nav = nav_params(scenario)
     wind = WindEstimatorParams(initial_airspeed_mps=vehicle.airspeed_mps)
     return GncConfig(mission, guidance, master, nav, wind, steering)

@@ -158,3 +158,22 @@ def test_numpy_values_are_converted():
                        'd': None, 'e': [], 'f': math.nan, 'g': {'h': np.bool_(True)}})
     assert out == {'a': 1.5, 'b': [1.0, 2.0], 'c': [3, 4], 'g': {'h': True}}
     assert type(out['a']) is float and type(out['c'][0]) is int and type(out['g']['h']) is bool
+
+
+def test_a_scenario_wind_forecast_reaches_the_guidance_mission(setup):
+    """The forecast is three double arrays of ``mission.*`` (empty: not written, the
+    node's own empty default stands); read back it is the config's mission."""
+    from airdrop_sim.drop.dropsonde import with_dropsonde_forecast
+    params = setup[0]
+    scenario = with_dropsonde_forecast(load_scenario('turbulent'))
+    config = drop_setup(params, scenario)
+    p = node_parameters(preset='gpdas', scenario_ref='x.yaml', params=params,
+                        scenario=scenario, config=config, seed=0, lockstep=True)
+    mission = p['guidance']['mission']
+    assert mission['wind_forecast_speed_mps'] == list(scenario.wind_forecast.speed_mps)
+    assert all(type(v) is float for v in mission['wind_forecast_height_m'])
+    back = from_mapping(Mission, _unflatten(flat_parameters(p['guidance']), 'mission.'))
+    assert back == config.mission and back.wind_forecast() is not None
+    plain = node_parameters(preset='gpdas', scenario_ref='calm', params=params,
+                            scenario=setup[1], config=setup[2], seed=0, lockstep=True)
+    assert 'wind_forecast_height_m' not in plain['guidance']['mission']

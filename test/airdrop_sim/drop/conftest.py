@@ -11,10 +11,12 @@ def fake_flying(monkeypatch):
     import airdrop_sim.drop.batch as batch_mod
 
     def install(miss_of_seed, seen=None):
-        """``seen``, a dict, receives the ``config`` the command hands the batch."""
+        """``seen``, a dict, receives the ``config`` and ``scenario`` the command hands
+        the batch."""
         def fly(params, scenario, seeds, workers=None, on_drop=None, config=None):
             if seen is not None:
                 seen['config'] = config
+                seen['scenario'] = scenario
             drops = [{'seed': s, 'miss_m': float(miss_of_seed(s)), 'wall_s': 1.0,
                       'navigation': {'horizontal_rms_m': 1.0, 'heading_rms_deg': 0.5},
                       'uncorrected_miss': [{'horizon_s': 5.0, 'miss_ne_m': [0.0, 1.0]}],
