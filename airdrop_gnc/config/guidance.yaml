@@ -85,6 +85,8 @@ guidance:
       drift_down_max_offset_rad: 1.5707963267948966
       drift_down_final_ground_speed_ratio: 1.25
       drift_down_final_bias_m: 20.0
+      forecast_until_converged: false
+      drift_down_use_forecast: true
       drift_down_half_width_turn_radii: 0.5
       wind_mean_time_s: 30.0
       pattern_leg_max_factor: 1.5

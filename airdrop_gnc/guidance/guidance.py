@@ -325,7 +325,13 @@ def guidance_step(state: GuidanceState, nav: NavEstimate | None, wind: WindEstim
         # air mass has not stopped moving, keep planning with its last converged estimate
         wind_ne, wind_note = state.last_wind_ne_mps, 'wind not converged: last estimate held'
     else:
-        wind_note = 'wind not converged: planning in still air'
+        forecast = mission.wind_forecast() if params.forecast_until_converged else None
+        if forecast is None:
+            wind_note = 'wind not converged: planning in still air'
+        else:
+            # the forecast stands in for an estimate not yet converged
+            wind_ne = forecast.at(max(float(-pos[2]), 0.0))
+            wind_note = 'wind not converged: planning on the forecast'
     rates = np.asarray(nav.rates_frd_radps, dtype=float)
     turn_rate = float(rates[2]) if rates.shape == (3,) and math.isfinite(rates[2]) else 0.0
     state, turn_rate = _turn_rate_estimate(state, params, vel, wind_ne, turn_rate, t_s)
@@ -1527,7 +1533,15 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
         sink = max(sink_mean + g * (sink_fast - sink_mean), 0.5 * sink_mean)
         t_go = h_avail / sink
     g = _gust_weight(p.drift_down_gust_time_s, t_go)
-    wind = (mean[0] + g * (wind_fast[0] - mean[0]), mean[1] + g * (wind_fast[1] - mean[1]))
+    forecast = ctx.mission.wind_forecast() if p.drift_down_use_forecast else None
+    if forecast is None:
+        wind = (mean[0] + g * (wind_fast[0] - mean[0]), mean[1] + g * (wind_fast[1] - mean[1]))
+    else:
+        # the mean of the heights still to come is the forecast's; the gust is what the
+        # measurement departs from the forecast here
+        mean = forecast.mean_between(ctx.mission.flare_height_m, max(ctx.height_m, 0.0))
+        here = forecast.at(max(ctx.height_m, 0.0))
+        wind = (mean[0] + g * (wind_fast[0] - here[0]), mean[1] + g * (wind_fast[1] - here[1]))
     va = p.airspeed_mps
     upwind = (math.atan2(-mean[1], -mean[0]) if math.hypot(*mean) > p.calm_wind_mps
               else ctx.heading_rad)

@@ -254,6 +254,15 @@ class GuidanceParams:
         0.0, ge=0.0, doc='drift-down: the hold\'s station and the start of the final are '
                          'this far [m] further upwind; the final\'s aim comes back onto '
                          'the target at touchdown (short is not made up)')
+    forecast_until_converged: bool = _f(
+        False, doc='until the wind estimate first converges, the mission\'s wind forecast '
+                   'at the present height (when it has one) stands in for it, instead of '
+                   'still air')
+    drift_down_use_forecast: bool = _f(
+        True, doc='drift-down: with a wind forecast in the mission, its mean wind is the '
+                  'forecast over the heights still to come, and the gust the measured '
+                  'wind less the forecast at the present height (false: the measured '
+                  'wind\'s wind_mean_time_s low-pass, as without a forecast)')
     drift_down_half_width_turn_radii: float = _f(
         0.5, gt=0.0, doc='drift-down: its weave across the wind reverses this far beyond the '
                          'station [turn radii]')

@@ -329,6 +329,46 @@ def test_the_final_may_begin_early_where_it_already_predicts_a_landing_near_the_
     assert on.phase == 'final_approach' and 'final into the wind' in on.status, on.status
 
 
+# --- on the mission's wind forecast ---------------------------------------------------------
+
+def forecast_mission(heights, from_deg, speeds, base=MISSION):
+    return dataclasses.replace(base, wind_forecast_height_m=tuple(heights),
+                               wind_forecast_from_deg=tuple(from_deg),
+                               wind_forecast_speed_mps=tuple(speeds))
+
+
+def final_heading_offset(mission, params=PARAMS, north_m=40.0, height_m=50.0):
+    """The drift-down final's heading offset from into the wind [rad], 50 m up (9 s to
+    go) and ``north_m`` north of the target, abeam it, in a measured 7 m/s westerly."""
+    state = dataclasses.replace(guidance_init(mission, params, 0.0), started=True,
+                                sink_var_m2ps2=1.4 ** 2)
+    for k in range(4):
+        t = 0.25 * (k + 1)
+        state, cmd, _ = guidance_step(state, nav(t, north_m, 0.0, height_m, UPWIND, (0.0, 7.0)),
+                                      wind_estimate(t, (0.0, 7.0)), mission, params, t)
+    assert state.drift_down and 'final into the wind' in state.status, state.status
+    return abs(wrap(cmd.heading_demand_rad - UPWIND))
+
+
+def test_a_forecast_of_the_measured_wind_changes_nothing():
+    same = forecast_mission((0.0, 1000.0), (270.0, 270.0), (7.0, 7.0))
+    assert final_heading_offset(same) == pytest.approx(final_heading_offset(MISSION), abs=1e-9)
+
+
+def test_told_the_wind_weakens_below_the_final_turns_further_off_it():
+    """Into a weaker wind below, the canopy would go on upwind of its aim: the final
+    turns further across to lose that ground; with the forecast off it flies as told
+    nothing."""
+    weak_below = forecast_mission((0.0, 10.0, 50.0, 1000.0), (270.0,) * 4,
+                                  (1.0, 3.0, 7.0, 7.0))
+    plain = final_heading_offset(MISSION)
+    told = final_heading_offset(weak_below)
+    assert told > plain + 0.1, (told, plain)
+    ignored = final_heading_offset(
+        weak_below, dataclasses.replace(PARAMS, drift_down_use_forecast=False))
+    assert ignored == pytest.approx(plain, abs=1e-9)
+
+
 def test_drift_down_parameters_are_validated():
     for name, bad in [('drift_down_wind_ratio', -0.1), ('drift_down_final_s', -1.0),
                       ('drift_down_final_cone_rad', 0.0), ('drift_down_final_cone_rad', 4.0),
