@@ -167,6 +167,16 @@ def test_mission_modes_come_from_the_base(types):
     assert back.navigation_mode == 'ins_gnss'
 
 
+def test_mission_wind_forecast_comes_from_the_base(types):
+    """The forecast is not on the wire: the receiver keeps its own."""
+    base = Mission(wind_forecast_height_m=(0.0, 300.0), wind_forecast_from_deg=(270.0, 270.0),
+                   wind_forecast_speed_mps=(4.0, 7.0))
+    sent = Mission(target_ne_m=(5.0, 6.0))
+    back = gm.mission_from_msg(gm.mission_msg(types, 0.0, sent), base)
+    assert back.target_ne_m == (5.0, 6.0)
+    assert back.wind_forecast() == base.wind_forecast() is not None
+
+
 def test_mission_refuses_invalid_values(types):
     values = [0.0, 0.0, 0.0, 0.0, -5.0, 300.0, 8.0, 4.0]          # loiter_radius <= 0
     msg = gm.named_values_msg(types, 0.0, gm.MISSION_NAMES, values)
