@@ -64,10 +64,10 @@ class WindForecastSpec:
     speed_mps: tuple[float, ...] = _f((), ge=0.0, le=40.0)
 
     def __post_init__(self):
-        problem = check_profile_fields(self.height_m, self.from_deg, self.speed_mps)
+        problem = check_profile_fields(self.height_m, self.from_deg, self.speed_mps,
+                                       names=('height_m', 'from_deg', 'speed_mps'))
         if problem:
-            raise ParameterError(problem.split(' ', 1)[0].replace('wind_forecast_', ''),
-                                 problem.replace('wind_forecast_', ''))
+            raise ParameterError(*problem)
 
 
 @dataclass(frozen=True)

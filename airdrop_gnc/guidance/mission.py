@@ -44,7 +44,7 @@ class Mission:
         problem = check_profile_fields(self.wind_forecast_height_m, self.wind_forecast_from_deg,
                                        self.wind_forecast_speed_mps)
         if problem:
-            raise ParameterError(problem.split(' ', 1)[0], problem)
+            raise ParameterError(*problem)
 
     def wind_forecast(self) -> WindProfile | None:
         """The forecast profile, or None when the mission has none."""

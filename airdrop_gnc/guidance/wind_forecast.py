@@ -12,20 +12,23 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ['WindProfile', 'check_profile_fields']
+__all__ = ['MISSION_NAMES', 'WindProfile', 'check_profile_fields']
+
+MISSION_NAMES = ('wind_forecast_height_m', 'wind_forecast_from_deg', 'wind_forecast_speed_mps')
 
 
-def check_profile_fields(height_m, from_deg, speed_mps) -> str | None:
-    """What is wrong with three parallel forecast arrays, or None (names the array)."""
-    for name, values in (('wind_forecast_from_deg', from_deg),
-                         ('wind_forecast_speed_mps', speed_mps)):
+def check_profile_fields(height_m, from_deg, speed_mps,
+                         names=MISSION_NAMES) -> tuple[str, str] | None:
+    """(the array at fault, what is wrong) for three parallel forecast arrays called
+    ``names``, or None when they make a profile."""
+    heights, directions, speeds = names
+    for name, values in ((directions, from_deg), (speeds, speed_mps)):
         if len(values) != len(height_m):
-            return (f'{name} must have one entry per wind_forecast_height_m: got '
-                    f'{len(values)} for {len(height_m)} heights')
+            return name, (f'must have one entry per {heights}: got {len(values)} for '
+                          f'{len(height_m)} heights')
     for i in range(1, len(height_m)):
         if not height_m[i] > height_m[i - 1]:
-            return (f'wind_forecast_height_m must increase: entry {i} is {height_m[i]} '
-                    f'after {height_m[i - 1]}')
+            return heights, f'must increase: entry {i} is {height_m[i]} after {height_m[i - 1]}'
     return None
 
 
@@ -47,7 +50,7 @@ class WindProfile:
         when they do not make a profile."""
         problem = check_profile_fields(height_m, from_deg, speed_mps)
         if problem:
-            raise ValueError(problem)
+            raise ValueError(f'{problem[0]}: {problem[1]}')
         if not height_m:
             return None
         # a wind from 270 deg (west) blows east: velocity along from_deg + 180
