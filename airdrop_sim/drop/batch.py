@@ -3,12 +3,16 @@
 Each drop is deterministic for its seed, so the batch gives the same figures however
 many workers fly it.  Workers are spawned, not forked: the caller may hold threads
 (a DDS participant in a test process) that a fork would copy in an undefined state.
+A worker whose batch process dies (killed, not interrupted) stops within a second
+instead of flying on, orphaned, to the end of its drops.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import os
+import threading
+import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import TYPE_CHECKING, Callable, Optional, Sequence
 
@@ -19,6 +23,19 @@ if TYPE_CHECKING:           # the GNC modules load in the worker that flies, not
     from airdrop_sim.drop.gnc_setup import GncConfig
 
 __all__ = ['fly_seeds', 'default_workers']
+
+
+PARENT_POLL_S = 0.5
+
+
+def _exit_with_parent(parent_pid: int) -> None:
+    """Worker initializer: a daemon thread that ends this process once ``parent_pid`` is
+    no longer its parent (the batch process died and the worker was re-parented)."""
+    def watch():
+        while os.getppid() == parent_pid:
+            time.sleep(PARENT_POLL_S)
+        os._exit(1)
+    threading.Thread(target=watch, name='exit-with-parent', daemon=True).start()
 
 
 def default_workers() -> int:
@@ -66,7 +83,9 @@ def fly_seeds(params: ModelParams, scenario: Scenario, seeds: Sequence[int], *,
         return drops
     drops: list = [None] * len(seeds)
     context = multiprocessing.get_context('spawn')
-    with ProcessPoolExecutor(max_workers=min(n, len(seeds)), mp_context=context) as pool:
+    with ProcessPoolExecutor(max_workers=min(n, len(seeds)), mp_context=context,
+                             initializer=_exit_with_parent,
+                             initargs=(os.getpid(),)) as pool:
         futures = {pool.submit(_fly, params, scenario, seed, config): i
                    for i, seed in enumerate(seeds)}
         for future in as_completed(futures):

@@ -56,3 +56,57 @@ def test_the_batch_command_gives_the_interval_of_its_median(fake_flying, capsys)
     # the fake's seeds begin their final 10 + seed s before touchdown
     assert out['final_approach_s'] == {'drops': 10, 'median_s': 14.5, 'min_s': 10.0,
                                        'max_s': 19.0}
+
+
+def _children(pid: int) -> list[int]:
+    """Process ids whose parent is ``pid`` (from /proc)."""
+    from pathlib import Path
+    out = []
+    for stat in Path('/proc').glob('[0-9]*/stat'):
+        try:
+            fields = stat.read_text().rsplit(')', 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def _alive(pid: int) -> bool:
+    from pathlib import Path
+    try:
+        state = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != 'Z'          # a zombie has exited; only its parent has not reaped it
+
+
+def test_workers_stop_when_the_batch_process_is_killed(tmp_path):
+    """SIGKILL to a batch mid-flight: its two workers stop within seconds instead of
+    flying the rest of their drops orphaned."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    script = tmp_path / 'batch.py'
+    script.write_text(
+        'from airdrop_sim.drop.batch import fly_seeds\n'
+        'from airdrop_sim.model.presets import load_params\n'
+        'from airdrop_sim.scenario import load_scenario\n'
+        "if __name__ == '__main__':      # spawned workers import this file again\n"
+        "    fly_seeds(load_params('snowflake'), load_scenario('short_hop'), list(range(40)),\n"
+        "              workers=2, on_drop=lambda d: print('landed', flush=True))\n")
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout.readline().strip() == 'landed'     # the workers are flying
+        workers = [pid for pid in _children(proc.pid) if _alive(pid)]
+        assert len(workers) >= 2, workers                     # (and the resource tracker)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=10)
+        deadline = time.monotonic() + 15.0
+        while any(_alive(pid) for pid in workers) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert not [pid for pid in workers if _alive(pid)]
+    finally:
+        if proc.poll() is None:
+            proc.kill()
