@@ -132,6 +132,19 @@ def validate(obj, path: str = '') -> None:
                      hints[f.name], f.metadata)
 
 
+def check_profile(heights_name: str, heights, **columns) -> None:
+    """Parallel arrays of a profile: each column (by its field name) one entry per
+    height, the heights increasing; ParameterError naming the array at fault."""
+    for name, values in columns.items():
+        if len(values) != len(heights):
+            raise ParameterError(name, f'must have one entry per {heights_name}: got '
+                                       f'{len(values)} for {len(heights)} heights')
+    for i in range(1, len(heights)):
+        if not heights[i] > heights[i - 1]:
+            raise ParameterError(heights_name, f'must increase: entry {i} is {heights[i]} '
+                                               f'after {heights[i - 1]}')
+
+
 def to_mapping(obj) -> dict:
     """The inverse of ``from_mapping``: plain dicts and lists, ready for YAML."""
     out = {}

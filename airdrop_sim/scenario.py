@@ -11,8 +11,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-from airdrop_gnc.guidance.wind_forecast import check_profile_fields
-from airdrop_sim.params_io import ParameterError, from_mapping, load_yaml, spec
+from airdrop_sim.params_io import ParameterError, check_profile, from_mapping, load_yaml, spec
 from airdrop_sim.sensors.suite import SensorSuiteParams
 
 
@@ -64,10 +63,8 @@ class WindForecastSpec:
     speed_mps: tuple[float, ...] = _f((), ge=0.0, le=40.0)
 
     def __post_init__(self):
-        problem = check_profile_fields(self.height_m, self.from_deg, self.speed_mps,
-                                       names=('height_m', 'from_deg', 'speed_mps'))
-        if problem:
-            raise ParameterError(*problem)
+        check_profile('height_m', self.height_m, from_deg=self.from_deg,
+                      speed_mps=self.speed_mps)
 
 
 @dataclass(frozen=True)

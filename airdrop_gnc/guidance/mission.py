@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
-from airdrop_gnc.guidance.wind_forecast import WindProfile, check_profile_fields
-from airdrop_sim.params_io import ParameterError, spec
+from airdrop_gnc.guidance.wind_forecast import WindProfile
+from airdrop_sim.params_io import check_profile, spec
 
 
 def _f(default=None, **kw):
@@ -41,13 +42,17 @@ class Mission:
         (), ge=0.0, le=40.0, doc='forecast wind speed at each height [m/s]')
 
     def __post_init__(self):
-        problem = check_profile_fields(self.wind_forecast_height_m, self.wind_forecast_from_deg,
-                                       self.wind_forecast_speed_mps)
-        if problem:
-            raise ParameterError(*problem)
+        check_profile('wind_forecast_height_m', self.wind_forecast_height_m,
+                      wind_forecast_from_deg=self.wind_forecast_from_deg,
+                      wind_forecast_speed_mps=self.wind_forecast_speed_mps)
 
     def wind_forecast(self) -> WindProfile | None:
         """The forecast profile, or None when the mission has none."""
+        return self._wind_profile
+
+    @cached_property
+    def _wind_profile(self) -> WindProfile | None:
+        # built once per mission, not at every guidance step
         return WindProfile.from_meteorological(self.wind_forecast_height_m,
                                                self.wind_forecast_from_deg,
                                                self.wind_forecast_speed_mps)

@@ -12,24 +12,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ['MISSION_NAMES', 'WindProfile', 'check_profile_fields']
+from airdrop_sim.params_io import check_profile
 
-MISSION_NAMES = ('wind_forecast_height_m', 'wind_forecast_from_deg', 'wind_forecast_speed_mps')
-
-
-def check_profile_fields(height_m, from_deg, speed_mps,
-                         names=MISSION_NAMES) -> tuple[str, str] | None:
-    """(the array at fault, what is wrong) for three parallel forecast arrays called
-    ``names``, or None when they make a profile."""
-    heights, directions, speeds = names
-    for name, values in ((directions, from_deg), (speeds, speed_mps)):
-        if len(values) != len(height_m):
-            return name, (f'must have one entry per {heights}: got {len(values)} for '
-                          f'{len(height_m)} heights')
-    for i in range(1, len(height_m)):
-        if not height_m[i] > height_m[i - 1]:
-            return heights, f'must increase: entry {i} is {height_m[i]} after {height_m[i - 1]}'
-    return None
+__all__ = ['WindProfile']
 
 
 @dataclass(frozen=True)
@@ -46,11 +31,10 @@ class WindProfile:
 
     @classmethod
     def from_meteorological(cls, height_m, from_deg, speed_mps) -> 'WindProfile | None':
-        """The profile of three parallel arrays; None for an empty forecast; ValueError
-        when they do not make a profile."""
-        problem = check_profile_fields(height_m, from_deg, speed_mps)
-        if problem:
-            raise ValueError(f'{problem[0]}: {problem[1]}')
+        """The profile of three parallel arrays; None for an empty forecast;
+        ParameterError (a ValueError) when they do not make a profile."""
+        check_profile('wind_forecast_height_m', height_m, wind_forecast_from_deg=from_deg,
+                      wind_forecast_speed_mps=speed_mps)
         if not height_m:
             return None
         # a wind from 270 deg (west) blows east: velocity along from_deg + 180
