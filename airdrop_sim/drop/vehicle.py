@@ -22,13 +22,15 @@ class VehicleFigures:
     sink_rate_mps: float
     glide_ratio: float
     turn_rate_per_delta_a_radps: float     # small-deflection slope, right brake positive
-    max_turn_rate_radps: float             # at the largest asymmetric brake guidance may use
+    max_turn_rate_radps: float             # at the asymmetric brake the plans count on
+    full_turn_rate_radps: float            # at the full asymmetric stroke
     braked_airspeed_factor: float          # horizontal speed at full symmetric brake / unbraked
     braked_sink_factor: float
     turn_time_constant_s: float            # track rate reaches 63 % of steady after a step
 
 
 STEADY_FROM_S = 25.0        # the step response is taken as settled from here
+DELTA_A_PLAN = 0.6          # asymmetric stroke the plans count on; the rest is a reserve
 
 
 def _turn_response(plant: Plant, x0, brake_right: float) -> tuple[float, float]:
@@ -59,18 +61,22 @@ def rise_time_s(t_s, rate, steady: float) -> float:
     return float(t_s[below[-1] + 1])
 
 
-def vehicle_figures(plant: Plant, altitude_m: float, delta_a_max: float = 0.6) -> VehicleFigures:
+def vehicle_figures(plant: Plant, altitude_m: float,
+                    delta_a_plan: float = DELTA_A_PLAN) -> VehicleFigures:
+    """Figures at ``altitude_m`` [m]: the turn rate plans count on at ``delta_a_plan`` of the
+    asymmetric stroke, and the one the full stroke gives."""
     trim = trim_glide(plant, altitude_m)
     braked = trim_glide(plant, altitude_m, 1.0)
     x0 = trim.state.copy()
     x0[st.JOINT_POSITION_NED_AT + 2] = -altitude_m - 1000.0    # room to turn, same density
     small, rise = _turn_response(plant, x0, 0.1)
-    turn_max, _ = _turn_response(plant, x0, delta_a_max)
+    turn_plan, _ = _turn_response(plant, x0, delta_a_plan)
+    turn_full, _ = _turn_response(plant, x0, 1.0)
     slope = small / 0.1
     # plain floats: the GNC parameters built from these are validated as Python types
     return VehicleFigures(*(float(v) for v in (
         altitude_m, trim.airspeed_mps, trim.horizontal_speed_mps, trim.descent_speed_mps,
-        trim.glide_ratio, slope, turn_max,
+        trim.glide_ratio, slope, turn_plan, turn_full,
         braked.horizontal_speed_mps / trim.horizontal_speed_mps,
         braked.descent_speed_mps / trim.descent_speed_mps, rise)))
 

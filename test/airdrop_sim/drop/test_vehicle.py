@@ -39,6 +39,18 @@ def test_every_shipped_canopy_turns_right_on_right_brake_with_a_real_lag(name):
     assert 0.5 < fig.turn_time_constant_s < 5.0
 
 
+@pytest.mark.parametrize('name', SHIPPED)
+def test_the_full_stroke_turns_faster_than_the_share_plans_count_on(name):
+    """Plans count on 0.6 of the asymmetric stroke; the rest is the loops' reserve, worth
+    something only if the canopy does turn faster on it (snowflake: 16 and 26 deg/s)."""
+    plant = Plant.build(load_params(name))
+    fig = vehicle_figures(plant, 600.0)
+    assert 1.3 * fig.max_turn_rate_radps < fig.full_turn_rate_radps
+    assert fig.full_turn_rate_radps <= 1.05 * fig.turn_rate_per_delta_a_radps
+    assert vehicle_figures(plant, 600.0, delta_a_plan=1.0).max_turn_rate_radps == \
+        pytest.approx(fig.full_turn_rate_radps)
+
+
 def test_a_canopy_that_turns_left_on_right_brake_is_refused_by_name():
     params = load_params('snowflake')
     aero = dataclasses.replace(params.canopy.aero,
