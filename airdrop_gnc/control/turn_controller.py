@@ -10,7 +10,9 @@ Control law, per call of length ``dt`` (a pure function; no clock inside)::
     demand  = clip(demand_radps, +-turn_rate_limit_radps)
     e       = demand - measured                                   [rad/s]
     I      += ki_per_s * (r_ref - measured) * dt   (conditional, clamped; see below)
-    delta_a = clip((demand + kp * e + I) / K, +-delta_a_max),    K = turn_rate_per_delta_a_radps
+    delta_a = clip((demand + kp * e + I) / K, +-lim),    K = turn_rate_per_delta_a_radps
+    lim     = min(delta_a_nominal, delta_a_max) if |demand| <= nominal_turn_rate_radps,
+              else delta_a_max
     r_ref   = p * r_ref + (1 - p) * demand,  p = a - (1 - a) kp,  a = exp(-dt / tau)
 
 ``r_ref`` is the reference model's prediction of the next measurement.
@@ -36,6 +38,11 @@ Figures for ``K``: about 0.08-0.14 rad/s per unit delta_a for a GPDAS-class carg
 ~8 deg/s = 0.14 rad/s at full asymmetric brake, the X-38 class limit in notes-gnc 4),
 about 0.45 for the Snowflake PADS; real 2.3 m canopy logs show 5-11 deg/s in turns.  A demand above ``K * delta_a_max`` cannot
 be flown: the output saturates.
+
+The stroke beyond ``delta_a_nominal`` is a reserve: demands within
+``nominal_turn_rate_radps`` (the rate plans are laid out on) are flown on at most
+``delta_a_nominal``, so the loops flying those plans behave as if the stroke ended there;
+a demand beyond that rate (a heading loop against a gust) may use up to ``delta_a_max``.
 
 Anti-windup: while the output is saturated the reference model restarts from the
 measured rate and predicts the nominal plant under the saturated output (the plant
@@ -78,6 +85,8 @@ class TurnControllerParams:
       also 1.5 s; overshoot < 5 %.  kp * K_true / K < 3 keeps the 4 Hz loop damped.
     * ``delta_a_max`` 1.0: full differential stroke; the allocator then raises the
       symmetric brake as needed (``allocation``).
+    * ``delta_a_nominal`` 1.0 and ``nominal_turn_rate_radps`` 0: the limit for demands
+      within that rate (0: none, ``delta_a_max`` always).
     * ``turn_rate_limit_radps`` 0.14 (8 deg/s): demands are clipped to this.
     * ``heading_gain_per_s`` 0.3: heading hold, turn-rate demand per rad of heading error.
     """
@@ -89,6 +98,12 @@ class TurnControllerParams:
     kp: float = _f(1.0, ge=0.0, le=20.0, doc='proportional gain on the turn-rate error')
     ki_per_s: float = _f(1.0, ge=0.0, le=20.0, doc='integral gain (reference-model error)')
     delta_a_max: float = _f(1.0, gt=0.0, le=1.0, doc='asymmetric brake limit, fraction')
+    delta_a_nominal: float = _f(1.0, gt=0.0, le=1.0,
+                                doc='asymmetric brake limit for demands within '
+                                    'nominal_turn_rate_radps (delta_a_max if smaller)')
+    nominal_turn_rate_radps: float = _f(0.0, ge=0.0, le=5.0,
+                                        doc='demands up to this are flown on at most '
+                                            'delta_a_nominal [rad/s]')
     turn_rate_limit_radps: float = _f(0.14, gt=0.0, le=5.0, doc='demand limit')
     heading_gain_per_s: float = _f(0.3, gt=0.0, le=10.0, doc='heading hold gain')
     measurement_filter_s: float = _f(1.0, ge=0.0, le=10.0,
@@ -138,9 +153,10 @@ def turn_step(state: TurnControllerState, demand_radps: float,
         owner, 'measured_radps', measured_radps)
     dt = _checks.time_step(owner, dt)
     k = params.turn_rate_per_delta_a_radps
-    lim = params.delta_a_max
-    i_max = k * lim
     demand = _checks.clip(demand, -params.turn_rate_limit_radps, params.turn_rate_limit_radps)
+    nominal = 0.0 < params.nominal_turn_rate_radps and abs(demand) <= params.nominal_turn_rate_radps
+    lim = min(params.delta_a_nominal, params.delta_a_max) if nominal else params.delta_a_max
+    i_max = k * lim
     held = _checks.clip(state.integral_radps, -i_max, i_max)
 
     if measured is None:

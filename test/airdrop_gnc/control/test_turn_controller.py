@@ -143,6 +143,43 @@ def test_output_always_within_limits_for_random_inputs():
         assert abs(state.integral_radps) <= 0.12 * 0.6 + 1e-12
 
 
+RESERVE = dict(delta_a_max=1.0, delta_a_nominal=0.6, nominal_turn_rate_radps=0.07,
+               turn_rate_limit_radps=0.12)
+
+
+def test_demands_within_the_nominal_rate_keep_to_the_nominal_stroke():
+    """A 0.07 rad/s step on a plant 30 % weaker than the model: the loop pushes for more
+    than the nominal 0.6 of the stroke and is held there, exactly as a controller whose
+    stroke ends at 0.6, down to the integrator's clamp."""
+    reserve = TurnControllerParams(**RESERVE)
+    capped = TurnControllerParams(delta_a_max=0.6, turn_rate_limit_radps=0.12)
+    demands = np.full(int(20 / DT), 0.07)
+    got = run_plant(reserve, 0.084, demands)
+    want = run_plant(capped, 0.084, demands)
+    assert got[1].max() == pytest.approx(0.6)
+    for a, b in zip(got[:3], want[:3]):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_a_demand_beyond_the_nominal_rate_may_use_the_whole_stroke():
+    """0.11 rad/s needs 0.92 of the stroke: the reserve flies it; a stroke ending at 0.6
+    would saturate at 0.072 rad/s."""
+    params = TurnControllerParams(**RESERVE)
+    rates, outputs, integrals, _ = run_plant(params, 0.12, np.full(int(10 / DT), 0.11))
+    assert outputs.max() > 0.9 and outputs.max() <= 1.0
+    assert rates[-1] == pytest.approx(0.11, rel=0.02)
+    capped = run_plant(TurnControllerParams(delta_a_max=0.6, turn_rate_limit_radps=0.12),
+                       0.12, np.full(int(10 / DT), 0.11))
+    assert capped[0][-1] == pytest.approx(0.072, rel=0.01)
+
+
+def test_a_nominal_stroke_beyond_the_whole_one_is_the_whole_one():
+    params = TurnControllerParams(delta_a_max=0.5, delta_a_nominal=0.8,
+                                  nominal_turn_rate_radps=0.12, kp=0.0, ki_per_s=0.0)
+    _, delta_a = turn_step(TurnControllerState(), 0.1, 0.0, params, DT)
+    assert delta_a == 0.5
+
+
 def test_demand_is_clipped_to_the_turn_rate_limit():
     params = TurnControllerParams(kp=0.0, ki_per_s=0.0, turn_rate_limit_radps=0.05)
     _, delta_a = turn_step(TurnControllerState(), 0.5, 0.0, params, DT)
