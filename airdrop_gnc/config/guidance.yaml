@@ -88,6 +88,7 @@ guidance:
       forecast_until_converged: false
       drift_down_use_forecast: true
       drift_down_half_width_turn_radii: 0.5
+      drift_down_turn_rate_limit_radps: 0.1397538828640395
       wind_mean_time_s: 30.0
       pattern_leg_max_factor: 1.5
       pattern_final_max_factor: 4.0

@@ -32,8 +32,10 @@ master_controller:
         yaw_time_constant_s: 2.5500000000000003
         kp: 1.0
         ki_per_s: 1.0
-        delta_a_max: 0.6
-        turn_rate_limit_radps: 0.08485371455898028
+        delta_a_max: 1.0
+        delta_a_nominal: 0.6
+        nominal_turn_rate_radps: 0.08485371455898028
+        turn_rate_limit_radps: 0.1397538828640395
         heading_gain_per_s: 0.3
         measurement_filter_s: 1.0
       allocation:

@@ -78,8 +78,9 @@ re-aimed when that mean turns more than 20 deg.
 Unusable navigation (``valid`` false or NaN/inf in position, velocity or heading): the
 last brake is held with wings level (turn 0), the phase does not change and
 ``state.status`` says so; a flare in progress continues its brake schedule.  Commands are
-always finite and clamped: |turn| <= ``turn_rate_limit_radps``, brake within
-[0, ``brake_sym_max``] (the flare: [0, 1]).
+always finite and clamped: |turn| <= ``turn_rate_limit_radps`` (the drift-down's within
+``drift_down_turn_rate_limit_radps`` where that is larger: a reserve of turn beyond the
+plans' rate), brake within [0, ``brake_sym_max``] (the flare: [0, 1]).
 """
 
 from __future__ import annotations
@@ -274,9 +275,10 @@ def _clamp(x: float, lo: float, hi: float) -> float:
 
 
 def _command(ctx_t: float, state: GuidanceState, params: GuidanceParams, turn: float,
-             brake: float, heading: float | None, brake_cap: float) -> GuidanceCommand:
-    """Clamped, NaN-free command."""
-    lim = params.turn_rate_limit_radps
+             brake: float, heading: float | None, brake_cap: float,
+             turn_limit_radps: float | None = None) -> GuidanceCommand:
+    """Clamped, NaN-free command (turn within ``turn_limit_radps``, default the params')."""
+    lim = params.turn_rate_limit_radps if turn_limit_radps is None else turn_limit_radps
     turn = 0.0 if not math.isfinite(turn) else _clamp(turn, -lim, lim)
     if not math.isfinite(brake):
         brake = state.command.brake_sym
@@ -1605,7 +1607,8 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
     state = replace(state, drift_side=side,
                     status=ctx.status(f'drift-down, {t_go:.0f} s to go: {what}'))
     turn = _heading_turn(psi_d, ctx.heading_rad, p)
-    return (state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max),
+    limit = max(p.turn_rate_limit_radps, p.drift_down_turn_rate_limit_radps)
+    return (state, _command(ctx.t_s, state, p, turn, 0.0, psi_d, p.brake_sym_max, limit),
             tuple(changes))
 
 

@@ -266,6 +266,10 @@ class GuidanceParams:
     drift_down_half_width_turn_radii: float = _f(
         0.5, gt=0.0, doc='drift-down: its weave across the wind reverses this far beyond the '
                          'station [turn radii]')
+    drift_down_turn_rate_limit_radps: float = _f(
+        0.0, ge=0.0, doc='drift-down: clamp on its turn-rate demand [rad/s], where above '
+                         'turn_rate_limit_radps (the rate the plans count on) a reserve of '
+                         'turn for its heading loop against gusts; 0: turn_rate_limit_radps')
     wind_mean_time_s: float = _f(
         30.0, gt=0.0, doc='racetrack: its final heading is into the wind estimate '
                           'low-passed with this time constant [s] (turbulence swings '

@@ -13,13 +13,12 @@ from airdrop_gnc.guidance.mission import Mission
 from airdrop_gnc.guidance.params import GuidanceParams
 from airdrop_gnc.navigation.ekf import NavParams
 from airdrop_gnc.navigation.wind import WindParams as WindEstimatorParams
-from airdrop_sim.drop.vehicle import VehicleFigures
+from airdrop_sim.drop.vehicle import DELTA_A_PLAN, VehicleFigures
 from airdrop_sim.environment import isa_density_kgpm3
 from airdrop_sim.environment.atmosphere import G0_MPS2
 from airdrop_sim.hardware.steering import SteeringParams
 from airdrop_sim.scenario import Scenario
 
-DELTA_A_MAX = 0.6        # asymmetric brake guidance may use, fraction of the stroke
 SMALL_CANOPY_RADIUS_M = 100.0      # planned turn radius under which a canopy is 'small'
 SMALL_CANOPY_BRAKE_SYM_MAX = 0.8   # symmetric brake a small canopy may use
 SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO = 0.4   # wind / airspeed from which it drifts down
@@ -109,12 +108,21 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
                                if radius < SMALL_CANOPY_RADIUS_M
                                else CARGO_DRIFT_DOWN_WIND_RATIO),
         drift_down_max_offset_rad=math.pi / 2,
-        drift_down_final_bias_m=20.0, drift_down_final_ground_speed_ratio=1.25)
+        drift_down_final_bias_m=20.0, drift_down_final_ground_speed_ratio=1.25,
+        # everything else is flown on the turn rate of the plans' share of the stroke; the
+        # drift-down's heading loop, against gusts, may turn on all of it (snowflake
+        # turbulent seeds 40-79 and, held out, 80-119: median 33 m and 32 m instead of 44 m
+        # and 41 m, 53 of 80 nearer; on 0.8 of the stroke 39 m on 40-79)
+        drift_down_turn_rate_limit_radps=vehicle.full_turn_rate_radps)
     guidance = dataclasses.replace(guidance, crab_calm_straight_s=round(
         guidance.s_turn_max_angle_rad / guidance.plan_turn_rate_radps, 1))
     turn = TurnControllerParams(turn_rate_per_delta_a_radps=vehicle.turn_rate_per_delta_a_radps,
                                 yaw_time_constant_s=vehicle.turn_time_constant_s,
-                                delta_a_max=DELTA_A_MAX, turn_rate_limit_radps=turn_limit)
+                                # demands within the plans' rate on their share of
+                                # the stroke; beyond it (the drift-down) the rest
+                                delta_a_max=1.0, delta_a_nominal=DELTA_A_PLAN,
+                                nominal_turn_rate_radps=turn_limit,
+                                turn_rate_limit_radps=vehicle.full_turn_rate_radps)
     allocation = AllocationParams(full_stroke_m=steering.winch.full_stroke_m,
                                   max_line_rate_mps=steering.winch.max_line_rate_mps)
     master = MasterParams(nominal_airspeed_mps=vehicle.horizontal_speed_mps, turn=turn,

@@ -381,3 +381,29 @@ def test_drift_down_parameters_are_validated():
                       ('drift_down_final_early_miss_m', -0.1)]:
         with pytest.raises(ParameterError, match=name):
             validate(dataclasses.replace(PARAMS, **{name: bad}))
+
+
+def fly_downwind_of_the_target(params, sink_var, steps=8):
+    """300 m downwind of the target, 1000 m up, heading downwind in 7 m/s."""
+    state = dataclasses.replace(guidance_init(MISSION, params, 0.0), started=True,
+                                sink_var_m2ps2=sink_var)
+    for k in range(steps):
+        t = 0.25 * (k + 1)
+        state, cmd, _ = guidance_step(state, nav(t, 0.0, 300.0, 1000.0, math.pi / 2, (0.0, 7.0)),
+                                      wind_estimate(t, (0.0, 7.0)), MISSION, params, t)
+    return state, cmd
+
+
+def test_the_drift_down_alone_turns_on_the_reserve_beyond_the_plans_rate():
+    """Downwind of the target and heading away from it, the hold turns back into the
+    wind: its heading loop asks 0.3/s of a half turn, beyond the plans' 0.28 rad/s.  Given
+    a reserve (the full stroke's rate) it asks up to that; without one, or flying the
+    pattern in smooth air, it stays within the plans' rate."""
+    reserve = dataclasses.replace(PARAMS, drift_down_turn_rate_limit_radps=0.45)
+    state, cmd = fly_downwind_of_the_target(reserve, 1.4 ** 2)
+    assert state.drift_down and abs(cmd.turn_rate_demand_radps) == pytest.approx(0.45)
+    state, cmd = fly_downwind_of_the_target(PARAMS, 1.4 ** 2)
+    assert state.drift_down and abs(cmd.turn_rate_demand_radps) == pytest.approx(0.28)
+    for sink_var in (0.0, 0.1 ** 2):
+        state, cmd = fly_downwind_of_the_target(reserve, sink_var)
+        assert not state.drift_down and abs(cmd.turn_rate_demand_radps) <= 0.28 + 1e-12

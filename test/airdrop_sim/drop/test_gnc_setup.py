@@ -6,15 +6,21 @@ import pytest
 from airdrop_sim.drop.gnc_setup import (
     CARGO_DRIFT_DOWN_WIND_RATIO, SMALL_CANOPY_BRAKE_SYM_MAX, SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO)
 from airdrop_sim.drop.run import drop_setup
+from airdrop_sim.drop.vehicle import DELTA_A_PLAN, vehicle_figures
 from airdrop_sim.model.presets import load_params
+from airdrop_sim.model.simulate import Plant
 from airdrop_sim.scenario import load_scenario
 
 
 @pytest.fixture(scope='module')
-def guidance():
+def configs():
     scenario = load_scenario('steady_wind')
-    return {name: drop_setup(load_params(name), scenario).guidance
-            for name in ('snowflake', 'gpdas')}
+    return {name: drop_setup(load_params(name), scenario) for name in ('snowflake', 'gpdas')}
+
+
+@pytest.fixture(scope='module')
+def guidance(configs):
+    return {name: config.guidance for name, config in configs.items()}
 
 
 def test_a_small_canopy_may_brake_deeper_on_its_final(guidance):
@@ -40,3 +46,22 @@ def test_a_small_canopy_drifts_down_from_a_lighter_wind(guidance):
     small, cargo = guidance['snowflake'], guidance['gpdas']
     assert small.drift_down_wind_ratio == SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO == 0.4
     assert cargo.drift_down_wind_ratio == CARGO_DRIFT_DOWN_WIND_RATIO == 0.7
+
+
+@pytest.mark.parametrize('name', ('snowflake', 'gpdas'))
+def test_the_drift_down_alone_may_turn_on_the_stroke_beyond_the_plans_share(configs, name):
+    """Everything is planned and flown on the turn rate of 0.6 of the asymmetric stroke
+    (the calm and steady drops land as before, to the digit); the drift-down's heading
+    loop may demand the full stroke's rate, and the turn controller gives it the stroke
+    for demands beyond the plans' rate only (snowflake turbulent seeds 40-119: median
+    33 m instead of 42 m)."""
+    config = configs[name]
+    g, turn = config.guidance, config.master.turn
+    fig = vehicle_figures(Plant.build(load_params(name)),
+                          0.5 * load_scenario('steady_wind').release.height_m)
+    assert g.max_turn_rate_radps == g.turn_rate_limit_radps == fig.max_turn_rate_radps
+    assert g.drift_down_turn_rate_limit_radps == fig.full_turn_rate_radps
+    assert turn.turn_rate_limit_radps == config.master.turn_rate_limit_radps \
+        == fig.full_turn_rate_radps > 1.3 * fig.max_turn_rate_radps
+    assert turn.nominal_turn_rate_radps == fig.max_turn_rate_radps
+    assert (turn.delta_a_nominal, turn.delta_a_max) == (DELTA_A_PLAN, 1.0) == (0.6, 1.0)
