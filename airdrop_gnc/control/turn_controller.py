@@ -11,8 +11,8 @@ Control law, per call of length ``dt`` (a pure function; no clock inside)::
     e       = demand - measured                                   [rad/s]
     I      += ki_per_s * (r_ref - measured) * dt   (conditional, clamped; see below)
     delta_a = clip((demand + kp * e + I) / K, +-lim),    K = turn_rate_per_delta_a_radps
-    lim     = min(delta_a_nominal, delta_a_max) if |demand| <= nominal_turn_rate_radps,
-              else delta_a_max
+    lim     = min(delta_a_nominal, delta_a_max)  if |demand| <= nominal_turn_rate_radps (> 0)
+              delta_a_max                         otherwise
     r_ref   = p * r_ref + (1 - p) * demand,  p = a - (1 - a) kp,  a = exp(-dt / tau)
 
 ``r_ref`` is the reference model's prediction of the next measurement.
@@ -154,7 +154,8 @@ def turn_step(state: TurnControllerState, demand_radps: float,
     dt = _checks.time_step(owner, dt)
     k = params.turn_rate_per_delta_a_radps
     demand = _checks.clip(demand, -params.turn_rate_limit_radps, params.turn_rate_limit_radps)
-    nominal = 0.0 < params.nominal_turn_rate_radps and abs(demand) <= params.nominal_turn_rate_radps
+    nominal_rate = params.nominal_turn_rate_radps
+    nominal = 0.0 < nominal_rate and abs(demand) <= nominal_rate
     lim = min(params.delta_a_nominal, params.delta_a_max) if nominal else params.delta_a_max
     i_max = k * lim
     held = _checks.clip(state.integral_radps, -i_max, i_max)

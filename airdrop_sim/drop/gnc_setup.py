@@ -111,8 +111,9 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         drift_down_final_bias_m=20.0, drift_down_final_ground_speed_ratio=1.25,
         # everything else is flown on the turn rate of the plans' share of the stroke; the
         # drift-down's heading loop, against gusts, may turn on all of it (snowflake
-        # turbulent seeds 40-79 and, held out, 80-119: median 33 m and 32 m instead of 44 m
-        # and 41 m, 53 of 80 nearer; on 0.8 of the stroke 39 m on 40-79)
+        # turbulent seeds 0-199: median 32.0 m instead of 36.4 m, 120 of the 187 it moved
+        # nearer; held out, 200-279: 32.4 m instead of 35.5 m; on 0.8 of the stroke seeds
+        # 40-79 kept half the gain; given to every loop it broke gpdas in steady wind)
         drift_down_turn_rate_limit_radps=vehicle.full_turn_rate_radps)
     guidance = dataclasses.replace(guidance, crab_calm_straight_s=round(
         guidance.s_turn_max_angle_rad / guidance.plan_turn_rate_radps, 1))
