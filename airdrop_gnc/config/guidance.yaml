@@ -82,6 +82,7 @@ guidance:
       drift_down_sink_time_s: 60.0
       drift_down_converge_s: 5.0
       drift_down_upwind_margin_mps: 1.0
+      drift_down_margin_ref_sigma_mps: 0.9
       drift_down_max_offset_rad: 1.5707963267948966
       drift_down_final_ground_speed_ratio: 1.25
       drift_down_final_bias_m: 20.0

@@ -1504,6 +1504,16 @@ def _gust_weight(tau_s: float, t_s: float) -> float:
     return tau_s / t_s * (1.0 - math.exp(-t_s / tau_s))
 
 
+def _margin_scale(state: GuidanceState, p: GuidanceParams) -> float:
+    """The share of the drift-down's upwind margins kept: the measured sigma of the
+    vertical speed over ``drift_down_margin_ref_sigma_mps``, at most 1 (the margins are
+    sized for the turbulence of that sigma; lighter air pushes back less); 1 when off."""
+    ref = p.drift_down_margin_ref_sigma_mps
+    if ref <= 0.0 or state.sink_var_m2ps2 is None:
+        return 1.0
+    return min(1.0, math.sqrt(state.sink_var_m2ps2) / ref)
+
+
 def _drift_down(state: GuidanceState, ctx: _Ctx):
     """One step of the drift-down approach (``drift_down``): hold station where the last
     ``drift_down_final_s`` into the wind start (phase ``energy_management``), then fly
@@ -1553,7 +1563,8 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
 
     def final_heading():
         # the bias shrinks to nothing at touchdown: upwind in hand until the end
-        b = p.drift_down_final_bias_m * min(1.0, t_go / p.drift_down_final_s)
+        b = (_margin_scale(state, p) * p.drift_down_final_bias_m
+             * min(1.0, t_go / p.drift_down_final_s))
         aim_now = (aim[0] + b * math.cos(upwind), aim[1] + b * math.sin(upwind))
         cone = dd.landing_cone_rad(math.hypot(*wind), va, p.drift_down_final_ground_speed_ratio,
                                    p.drift_down_final_cone_rad)
@@ -1571,8 +1582,9 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
     if holding:
         station = dd.station_ne_m(aim, wind, va, upwind, p.drift_down_final_s)
         # kept upwind by what gusts above the airspeed are expected to push it back by
-        margin = (p.drift_down_upwind_margin_mps * (t_go - p.drift_down_final_s)
-                  + p.drift_down_final_bias_m)
+        margin = _margin_scale(state, p) * (
+            p.drift_down_upwind_margin_mps * (t_go - p.drift_down_final_s)
+            + p.drift_down_final_bias_m)
         station = (station[0] + margin * math.cos(upwind),
                    station[1] + margin * math.sin(upwind))
         side = state.drift_side

@@ -239,6 +239,11 @@ class GuidanceParams:
         1.0, ge=0.0, doc='drift-down: its station is kept upwind by this speed [m/s] times '
                          'the time left before the final (gusts above the airspeed push '
                          'it back downwind; it can always go downwind)')
+    drift_down_margin_ref_sigma_mps: float = _f(
+        0.0, ge=0.0, doc='drift-down: its upwind margins (drift_down_upwind_margin_mps, '
+                         'drift_down_final_bias_m) are sized for a measured sigma of the '
+                         'vertical speed of this [m/s]; in lighter air they shrink in '
+                         'proportion (0: always as set)')
     drift_down_max_offset_rad: float = _f(
         math.pi, gt=0.0, le=math.pi, doc='drift-down: the hold keeps its heading within '
                                          'this of into the wind [rad] while its station '

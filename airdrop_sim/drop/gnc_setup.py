@@ -23,6 +23,7 @@ SMALL_CANOPY_RADIUS_M = 100.0      # planned turn radius under which a canopy is
 SMALL_CANOPY_BRAKE_SYM_MAX = 0.8   # symmetric brake a small canopy may use
 SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO = 0.4   # wind / airspeed from which it drifts down
 CARGO_DRIFT_DOWN_WIND_RATIO = 0.7          # the same for a cargo canopy
+DRIFT_DOWN_MARGIN_REF_SIGMA_MPS = 0.9     # measured vertical-speed sigma the margins are sized for
 MIN_BARO_BIAS_SIGMA_M = 0.1   # the filter's prior on a perfect barometer's bias [m]
 
 
@@ -109,6 +110,12 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
                                else CARGO_DRIFT_DOWN_WIND_RATIO),
         drift_down_max_offset_rad=math.pi / 2,
         drift_down_final_bias_m=20.0, drift_down_final_ground_speed_ratio=1.25,
+        # the upwind margins were sized in moderate turbulence, where guidance measures a
+        # vertical-speed sigma of 0.9-1.2 m/s; in light turbulence (0.45-0.65 m/s) they
+        # shrink with it (snowflake, light, seeds 0-79: per seed -1.4 m, 46 of the 70 drops
+        # it moved nearer, landing a median 6 m short instead of 12 m; moderate seeds
+        # 40-79: 12 drops moved, 6 nearer)
+        drift_down_margin_ref_sigma_mps=DRIFT_DOWN_MARGIN_REF_SIGMA_MPS,
         # everything else is flown on the turn rate of the plans' share of the stroke; the
         # drift-down's heading loop, against gusts, may turn on all of it (snowflake
         # turbulent seeds 0-199: median 32.0 m instead of 36.4 m, 120 of the 187 it moved

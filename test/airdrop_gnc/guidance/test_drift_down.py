@@ -407,3 +407,30 @@ def test_the_drift_down_alone_turns_on_the_reserve_beyond_the_plans_rate():
     for sink_var in (0.0, 0.1 ** 2):
         state, cmd = fly_downwind_of_the_target(reserve, sink_var)
         assert not state.drift_down and abs(cmd.turn_rate_demand_radps) <= 0.28 + 1e-12
+
+
+def holding_error_m(params, sink_var, east_m=-400.0, height_m=200.0):
+    """The hold's distance [m] to its station, from its status, 400 m upwind of the
+    target on the wind line in 7 m/s (both stations, scaled or not, downwind of it)."""
+    state = drift_down_at(params, 0.0, height_m, east_m=east_m,
+                          state=dataclasses.replace(guidance_init(MISSION, params, 0.0),
+                                                    started=True, sink_var_m2ps2=sink_var))
+    m = re.search(r'holding station (\d+) m off', state.status)
+    assert m, state.status
+    return float(m.group(1))
+
+
+def test_in_lighter_air_the_upwind_margins_shrink_with_the_measured_sigma():
+    """Sized for a measured sigma of 0.9 m/s, the margins (1 m/s a second of hold left,
+    and the 20-m bias) keep half their length at 0.45 m/s: the station comes that much
+    nearer the target, i.e. farther downwind of a canopy upwind of it; at or above
+    0.9 m/s, and with the scaling off, the station is where it was."""
+    params = dataclasses.replace(PARAMS, drift_down_final_bias_m=20.0)
+    scaled = dataclasses.replace(params, drift_down_margin_ref_sigma_mps=0.9)
+    # 200 m up, 4.6 m/s above the 9-m flare: 41.5 s to go, 26.5 s of hold left
+    margin = 1.0 * ((200.0 - 9.0) / 4.6 - 15.0) + 20.0
+    plain = holding_error_m(params, 0.45 ** 2)
+    assert holding_error_m(scaled, 0.45 ** 2) == pytest.approx(plain + 0.5 * margin, abs=1.5)
+    for sigma in (0.9, 1.4):
+        assert holding_error_m(scaled, sigma ** 2) == pytest.approx(
+            holding_error_m(params, sigma ** 2), abs=0.5)

@@ -4,7 +4,8 @@ from __future__ import annotations
 import pytest
 
 from airdrop_sim.drop.gnc_setup import (
-    CARGO_DRIFT_DOWN_WIND_RATIO, SMALL_CANOPY_BRAKE_SYM_MAX, SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO)
+    CARGO_DRIFT_DOWN_WIND_RATIO, DRIFT_DOWN_MARGIN_REF_SIGMA_MPS, SMALL_CANOPY_BRAKE_SYM_MAX,
+    SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO)
 from airdrop_sim.drop.run import drop_setup
 from airdrop_sim.drop.vehicle import DELTA_A_PLAN, vehicle_figures
 from airdrop_sim.model.presets import load_params
@@ -46,6 +47,15 @@ def test_a_small_canopy_drifts_down_from_a_lighter_wind(guidance):
     small, cargo = guidance['snowflake'], guidance['gpdas']
     assert small.drift_down_wind_ratio == SMALL_CANOPY_DRIFT_DOWN_WIND_RATIO == 0.4
     assert cargo.drift_down_wind_ratio == CARGO_DRIFT_DOWN_WIND_RATIO == 0.7
+
+
+@pytest.mark.parametrize('name', ('snowflake', 'gpdas'))
+def test_the_drift_downs_margins_are_sized_for_moderate_turbulence(guidance, name):
+    """The upwind margins keep their length from a measured vertical-speed sigma of
+    0.9 m/s (moderate turbulence measures 0.9-1.2 m/s) and shrink below it (light
+    turbulence, 0.45-0.65 m/s)."""
+    assert guidance[name].drift_down_margin_ref_sigma_mps \
+        == DRIFT_DOWN_MARGIN_REF_SIGMA_MPS == 0.9
 
 
 @pytest.mark.parametrize('name', ('snowflake', 'gpdas'))
