@@ -1560,11 +1560,11 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
     # the flare is flown on from where it starts: aim that far short of the target
     t_flare = ctx.mission.flare_height_m / p.sink_rate_mps
     aim = dd.station_ne_m(ctx.mission.target_ne_m, wind, va, upwind, t_flare)
+    margin_scale = _margin_scale(state, p)
 
     def final_heading():
         # the bias shrinks to nothing at touchdown: upwind in hand until the end
-        b = (_margin_scale(state, p) * p.drift_down_final_bias_m
-             * min(1.0, t_go / p.drift_down_final_s))
+        b = margin_scale * p.drift_down_final_bias_m * min(1.0, t_go / p.drift_down_final_s)
         aim_now = (aim[0] + b * math.cos(upwind), aim[1] + b * math.sin(upwind))
         cone = dd.landing_cone_rad(math.hypot(*wind), va, p.drift_down_final_ground_speed_ratio,
                                    p.drift_down_final_cone_rad)
@@ -1582,7 +1582,7 @@ def _drift_down(state: GuidanceState, ctx: _Ctx):
     if holding:
         station = dd.station_ne_m(aim, wind, va, upwind, p.drift_down_final_s)
         # kept upwind by what gusts above the airspeed are expected to push it back by
-        margin = _margin_scale(state, p) * (
+        margin = margin_scale * (
             p.drift_down_upwind_margin_mps * (t_go - p.drift_down_final_s)
             + p.drift_down_final_bias_m)
         station = (station[0] + margin * math.cos(upwind),

@@ -112,9 +112,9 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         drift_down_final_bias_m=20.0, drift_down_final_ground_speed_ratio=1.25,
         # the upwind margins were sized in moderate turbulence, where guidance measures a
         # vertical-speed sigma of 0.9-1.2 m/s; in light turbulence (0.45-0.65 m/s) they
-        # shrink with it (snowflake, light, seeds 0-79: per seed -1.4 m, 46 of the 70 drops
-        # it moved nearer, landing a median 6 m short instead of 12 m; moderate seeds
-        # 40-79: 12 drops moved, 6 nearer)
+        # shrink with it (snowflake, light, seeds 0-119: median 27.4 m instead of 31.5 m,
+        # per seed -1.9 m, 72 of the 107 drops it moved nearer, landing a median 7 m short
+        # instead of 14 m; moderate seeds 40-79: 12 drops moved, 6 nearer)
         drift_down_margin_ref_sigma_mps=DRIFT_DOWN_MARGIN_REF_SIGMA_MPS,
         # everything else is flown on the turn rate of the plans' share of the stroke; the
         # drift-down's heading loop, against gusts, may turn on all of it (snowflake
