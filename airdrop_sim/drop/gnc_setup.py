@@ -114,7 +114,8 @@ def gnc_config(scenario: Scenario, vehicle: VehicleFigures,
         # vertical-speed sigma of 0.9-1.2 m/s; in light turbulence (0.45-0.65 m/s) they
         # shrink with it (snowflake, light, seeds 0-119: median 27.4 m instead of 31.5 m,
         # per seed -1.9 m, 72 of the 107 drops it moved nearer, landing a median 7 m short
-        # instead of 14 m; moderate seeds 40-79: 12 drops moved, 6 nearer)
+        # instead of 14 m; moderate seeds 0-199: 58 drops moved, 31 nearer, median 32.5 m
+        # against 32.0 m)
         drift_down_margin_ref_sigma_mps=DRIFT_DOWN_MARGIN_REF_SIGMA_MPS,
         # everything else is flown on the turn rate of the plans' share of the stroke; the
         # drift-down's heading loop, against gusts, may turn on all of it (snowflake

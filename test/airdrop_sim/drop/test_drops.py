@@ -163,8 +163,8 @@ def test_cli_refuses_a_bad_scenario(tmp_path, capsys):
 @pytest.mark.slow
 def test_turbulent_snowflake_drifts_down_within_40_m_median():
     """snowflake in `turbulent` (7 m/s on a 7.8 m/s airspeed) holds station upwind and
-    drifts down.  On the pinned build seeds 0-9 land 40, 15, 23, 27, 35, 57, 26, 18, 46,
-    59 m off (median 31 m; seeds 0-39: median 28.5 m, worst 145 m; seeds 0-199: 32 m);
+    drifts down.  On the pinned build seeds 0-9 land 40, 9, 24, 27, 27, 57, 26, 17, 46,
+    61 m off (median 27 m; seeds 0-39: median 27.7 m, worst 145 m; seeds 0-199: 32.5 m);
     without the drift-down's turn reserve 37, 10, 15, 36, 24, 75, 28, 18, 52, 72 m.  The
     bound is what ten seeds of this canopy show, not the issue's 25 m over 20 or more: see
     the README, "In turbulence" (its last 15 s, into the wind, hardly correct along it)."""
